@@ -1,0 +1,5 @@
+foreach(dir c_plugin out_of_tree_plugin)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()
