@@ -65,6 +65,9 @@ class PacketRef {
   saccade_packet_t* p_ = nullptr;
 };
 
+// "SACCADE_ERROR_BAD_INPUT" style name of a status, for messages.
+const char* status_name(saccade_status_t status);
+
 // Bytes per pixel of a format, 0 if unknown.
 uint32_t bytes_per_pixel(int32_t format);
 // "GRAY8", "DEPTH16", ...; "UNKNOWN" otherwise. parse returns SACCADE_PIXEL_UNKNOWN if unknown.
@@ -153,8 +156,9 @@ class NodeInstance {
   const saccade_node_t* raw() const { return node_; }
   const saccade_host_t* host() const;
 
-  // The message of the last set_error call, and whether one came since the last call began.
+  // The message of the last set_error call, and whether one came during the last call.
   const std::string& last_error() const;
+  bool error_was_set() const;
 
   // Ports of one direction, in index order.
   const std::vector<const saccade_port_desc_t*>& inputs() const;
