@@ -6,7 +6,8 @@
 //   void process(saccade::Context& ctx);             // or returns saccade_status_t
 // and optionally start(), stop(), reset() and get_extension(const char*). One macro,
 //   SACCADE_PLUGIN("my-lib", "1.0.0", MyNode, OtherNode)
-// in one source file of the library defines the exported `saccade_entry`.
+// in one source file of the library defines the exported `saccade_entry`. Libraries with one
+// node per source file use SACCADE_NODE_CLASS in each file and SACCADE_PLUGIN_NODES once.
 //
 // Exceptions thrown by the constructor, process, start, stop or reset never cross the ABI: they
 // become a status with their message (saccade::Error(status, msg) → status,
@@ -1028,14 +1029,50 @@ struct Adapter {
   }
 };
 
+// Type-erased node class: what a library's factory needs to describe and create one node.
+struct NodeClass {
+  const Descriptor& (*descriptor)();
+  const saccade_node_t* (*create)(const saccade_host_t* host, const saccade_value_t* params,
+                                  uint32_t param_count);
+};
+
+template <class T>
+constexpr NodeClass node_class() {
+  return NodeClass{&Adapter<T>::descriptor, &Adapter<T>::create};
+}
+
+// The node classes of a library, from a list of types (one source file sees them all).
 template <class... Nodes>
-struct Plugin {
+struct TypeList {
   static_assert(sizeof...(Nodes) > 0, "SACCADE_PLUGIN needs at least one node class");
-  static constexpr uint32_t node_count = sizeof...(Nodes);
+  static constexpr uint32_t count = sizeof...(Nodes);
+  static const NodeClass* classes() {
+    static constexpr NodeClass all[] = {node_class<Nodes>()...};
+    return all;
+  }
+};
+
+// The node classes of a library, from getters defined by SACCADE_NODE_CLASS in other files.
+template <const NodeClass& (*... Getters)()>
+struct GetterList {
+  static_assert(sizeof...(Getters) > 0, "SACCADE_PLUGIN_NODES needs at least one node");
+  static constexpr uint32_t count = sizeof...(Getters);
+  static const NodeClass* classes() {
+    static const NodeClass all[] = {Getters()...};
+    return all;
+  }
+};
+
+template <class List>
+struct Plugin {
+  static constexpr uint32_t node_count = List::count;
 
   static const std::array<const saccade_node_descriptor_t*, node_count>& descriptors() {
-    static const std::array<const saccade_node_descriptor_t*, node_count> all{
-        &Adapter<Nodes>::descriptor().c()...};
+    static const std::array<const saccade_node_descriptor_t*, node_count> all = [] {
+      std::array<const saccade_node_descriptor_t*, node_count> a{};
+      for (uint32_t k = 0; k < node_count; ++k) a[k] = &List::classes()[k].descriptor().c();
+      return a;
+    }();
     return all;
   }
 
@@ -1070,22 +1107,17 @@ struct Plugin {
   static const saccade_node_t* create(const saccade_node_factory_t*, const char* id,
                                       const saccade_host_t* host, const saccade_value_t* params,
                                       uint32_t param_count) noexcept {
-    const saccade_node_t* made = nullptr;
-    bool found = false;
     try {
-      ((!found && id && Adapter<Nodes>::descriptor().id() == id
-            ? (found = true, made = Adapter<Nodes>::create(host, params, param_count))
-            : nullptr),
-       ...);
+      for (uint32_t k = 0; k < node_count; ++k) {
+        const NodeClass& c = List::classes()[k];
+        if (id && c.descriptor().id() == id) return c.create(host, params, param_count);
+      }
+      const std::string m = "this library has no node '" + std::string(id ? id : "(null)") + "'";
+      report(host, m.c_str());
     } catch (...) {
       report(host, "out of memory");
-      return nullptr;
     }
-    if (!found) {
-      std::string m = "this library has no node '" + std::string(id ? id : "(null)") + "'";
-      report(host, m.c_str());
-    }
-    return made;
+    return nullptr;
   }
 
   static inline const saccade_node_factory_t factory = {sizeof(saccade_node_factory_t), &count,
@@ -1093,13 +1125,35 @@ struct Plugin {
 };
 
 }  // namespace detail
+
+using detail::NodeClass;
+using detail::node_class;
+
 }  // namespace saccade
 
-// Defines the library's one exported symbol, `saccade_entry`, with a factory over the listed
-// node classes. Use once per library.
-#define SACCADE_PLUGIN(library_name, library_version, ...)                                   \
+#define SACCADE_DETAIL_ENTRY(library_name, library_version, ...)                            \
   extern "C" SACCADE_EXPORT const saccade_entry_t saccade_entry = {                          \
       sizeof(saccade_entry_t), SACCADE_ABI_VERSION_INIT, library_name, library_version,      \
       &::saccade::detail::Plugin<__VA_ARGS__>::init,                                         \
       &::saccade::detail::Plugin<__VA_ARGS__>::deinit,                                       \
-      &::saccade::detail::Plugin<__VA_ARGS__>::get_factory}
+      &::saccade::detail::Plugin<__VA_ARGS__>::get_factory};
+
+// Defines the library's one exported symbol, `saccade_entry`, with a factory over the listed
+// node classes (all visible in this file). Use once per library:
+//   SACCADE_PLUGIN("my-lib", "1.0.0", NodeA, NodeB)
+#define SACCADE_PLUGIN(library_name, library_version, ...) \
+  SACCADE_DETAIL_ENTRY(library_name, library_version, ::saccade::detail::TypeList<__VA_ARGS__>)
+
+// For libraries with one node per source file, where no file sees every class. In each node's
+// file, at namespace scope:
+//   SACCADE_NODE_CLASS(blur_node, Blur)      // defines const saccade::NodeClass& blur_node()
+// and in the one file that exports the library:
+//   const saccade::NodeClass& blur_node();   // declarations
+//   SACCADE_PLUGIN_NODES("my-lib", "1.0.0", blur_node, sharpen_node)
+#define SACCADE_NODE_CLASS(getter, Class)                                  \
+  const ::saccade::NodeClass& getter() {                                   \
+    static constexpr ::saccade::NodeClass c = ::saccade::node_class<Class>(); \
+    return c;                                                              \
+  }
+#define SACCADE_PLUGIN_NODES(library_name, library_version, ...) \
+  SACCADE_DETAIL_ENTRY(library_name, library_version, ::saccade::detail::GetterList<__VA_ARGS__>)
