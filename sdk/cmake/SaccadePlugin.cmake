@@ -3,9 +3,9 @@
 # Builds a Saccade plugin library: a MODULE library named lib<target>.so with hidden visibility
 # and a linker version script so that `saccade_entry` is the only exported symbol.
 # Used in tree and, installed, through find_package(Saccade).
-set(_saccade_plugin_map "${CMAKE_CURRENT_LIST_DIR}/saccade-plugin.map")
-
 function(saccade_add_plugin)
+  # Found relative to this file, so it works in tree (called from any directory) and installed.
+  set(_saccade_plugin_map "${CMAKE_CURRENT_FUNCTION_LIST_DIR}/saccade-plugin.map")
   cmake_parse_arguments(ARG "" "NAME;OUTPUT_DIRECTORY" "SOURCES;LIBRARIES" ${ARGN})
   if(NOT ARG_NAME)
     message(FATAL_ERROR "saccade_add_plugin: NAME is required")
