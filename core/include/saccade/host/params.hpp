@@ -5,6 +5,7 @@
 
 #include <saccade/saccade.h>
 
+#include <filesystem>
 #include <map>
 #include <string>
 #include <vector>
@@ -29,12 +30,27 @@ class ParamValues {
   // Names of REQUIRED params that have not been set.
   std::vector<std::string> missing_required() const;
 
+  // The current value of `name` (default or set), or nullptr for an unknown name.
+  const saccade_value_t* get(const std::string& name) const;
+  // True if `name` was set explicitly (not left at its default).
+  bool is_set(const std::string& name) const;
+
+  // Makes every explicitly set, non-empty, relative PATH value relative to `base_dir` (the
+  // directory of the config file that gave it). Defaults are left alone: they are the
+  // plugin's, not relative to any config.
+  void resolve_paths(const std::filesystem::path& base_dir);
+
   // The array for create; pointers into this object, valid while it lives unchanged.
   std::vector<saccade_value_t> c_values() const;
 
   // Textual form of a value as `saccade inspect` shows it ("0.8", "true", "[1, 2]", "gray").
+  // set(p.name, format(p, v)) gives v back.
   static std::string format(const saccade_param_desc_t& p, const saccade_value_t& v);
+  // "bool", "int", "float", "string", "enum", "path", "float_list"; "unknown" otherwise.
   static const char* type_name(int32_t type);
+  // The allowed range of a number (or each list element) as text: "[0, 1]", "[0, inf)",
+  // "(-inf, inf)".
+  static std::string range_text(const saccade_param_desc_t& p);
 
  private:
   struct Slot {
@@ -44,6 +60,10 @@ class ParamValues {
     bool set = false;
   };
   void fix_pointers();
+  // Index of `name` in the descriptor, or -1.
+  int index_of(const std::string& name) const;
+  // "unknown param 'x' (did you mean 'y'?)" or the list of known params.
+  std::string unknown_param(const std::string& name) const;
   const saccade_node_descriptor_t* d_;
   std::vector<Slot> slots_;
 };
