@@ -1,6 +1,8 @@
 # The SDK: headers a plugin author needs, the CMake package, and the conformance library.
 add_library(saccade_sdk INTERFACE)
 add_library(Saccade::sdk ALIAS saccade_sdk)
+# Installed as Saccade::sdk too, the name saccade_add_plugin() links in both cases.
+set_target_properties(saccade_sdk PROPERTIES EXPORT_NAME sdk)
 target_include_directories(saccade_sdk INTERFACE
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
