@@ -12,6 +12,8 @@ packages=(
   libopencv-dev libsndfile1-dev
   # tests and benchmarks
   doctest-dev libbenchmark-dev python3
+  # test oracles (cv2 and numpy for /usr/bin/python3)
+  python3-opencv python3-numpy
 )
 
 missing=()
