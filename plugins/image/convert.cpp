@@ -1,6 +1,6 @@
 // saccade.image.convert — converts an image to another pixel format.
 //
-// Ports: in `image` (any pixel format) → out `image` (the format chosen by `to`).
+// Ports: in `image` (any pixel format) → out `converted` (the format chosen by `to`).
 // Params:
 //   to     enum gray8|gray16|gray32f|rgb8|bgr8|depth16|depth32f (default gray8)
 //   scale  float, default 0 = automatic: factor applied to the gray levels when the sample type
@@ -60,7 +60,7 @@ class Convert : public Node {
         .tags({"image", "conversion"})
         .flags(SACCADE_NODE_DETERMINISTIC)
         .input(Port::image("image", all).doc("Image to convert."))
-        .output(Port::image("image", all).doc("The image in the format chosen by `to`."))
+        .output(Port::image("converted", all).doc("The image in the format chosen by `to`."))
         .param(Param::Enum("to", {"gray8", "gray16", "gray32f", "rgb8", "bgr8", "depth16",
                                   "depth32f"},
                            "gray8")
@@ -79,7 +79,7 @@ class Convert : public Node {
     const ImageView in = packet.image();
     const int32_t from = in.format();
     if (from == to_) {
-      ctx.forward("image", packet);
+      ctx.forward("converted", packet);
       return;
     }
     if (is_depth(from) != is_depth(to_))
@@ -87,7 +87,7 @@ class Convert : public Node {
                   std::string("input 'image': cannot convert ") + format_name(from) + " to " +
                       format_name(to_) + "; depth converts only between DEPTH16 and DEPTH32F");
 
-    OutputImage out = ctx.alloc_image("image", in.width(), in.height(), to_);
+    OutputImage out = ctx.alloc_image("converted", in.width(), in.height(), to_);
     if (in.has_intrinsics()) out.set_intrinsics(in.intrinsics());
     const cv::Mat src = cv_view(in);
     cv::Mat dst = cv_view(out);

@@ -1,6 +1,6 @@
 // saccade.image.normalize — rescales a gray image or map to [0, max] as GRAY32F.
 //
-// Ports: in `image` (GRAY8, GRAY16, GRAY32F) → out `image` (GRAY32F).
+// Ports: in `image` (GRAY8, GRAY16, GRAY32F) → out `normalized` (GRAY32F).
 // Params:
 //   mode  enum minmax|scale (default minmax)
 //         minmax: out = (x − min) / (max_x − min) · max   (the smallest value becomes 0)
@@ -37,7 +37,7 @@ class Normalize : public Node {
         .input(Port::image("image", {SACCADE_PIXEL_GRAY8, SACCADE_PIXEL_GRAY16,
                                      SACCADE_PIXEL_GRAY32F})
                    .doc("Gray image or map to rescale."))
-        .output(Port::image("image", {SACCADE_PIXEL_GRAY32F})
+        .output(Port::image("normalized", {SACCADE_PIXEL_GRAY32F})
                     .doc("Rescaled map in [0, max]; flat input gives all zeros."))
         .param(Param::Enum("mode", {"minmax", "scale"}, "minmax")
                    .doc("minmax maps [min, max_x] to [0, max]; scale divides by the largest "
@@ -52,7 +52,7 @@ class Normalize : public Node {
 
   void process(Context& ctx) {
     const ImageView in = ctx.image("image");
-    OutputImage out = ctx.alloc_image("image", in.width(), in.height(), SACCADE_PIXEL_GRAY32F);
+    OutputImage out = ctx.alloc_image("normalized", in.width(), in.height(), SACCADE_PIXEL_GRAY32F);
     if (in.has_intrinsics()) out.set_intrinsics(in.intrinsics());
     switch (in.format()) {
       case SACCADE_PIXEL_GRAY8: run<uint8_t>(in, out); break;

@@ -1,6 +1,6 @@
 // saccade.image.resize — scales an image to a given size (OpenCV cv::resize).
 //
-// Ports: in `image` (any pixel format) → out `image` (same format, new size).
+// Ports: in `image` (any pixel format) → out `resized` (same format, new size).
 // Params:
 //   width          int px, 0 = from height keeping the aspect ratio (default 320)
 //   height         int px, 0 = from width keeping the aspect ratio (default 0)
@@ -44,7 +44,7 @@ class Resize : public Node {
         .tags({"image", "geometry"})
         .flags(SACCADE_NODE_DETERMINISTIC)
         .input(Port::image("image").doc("Image to resize; any pixel format."))
-        .output(Port::image("image").doc("The resized image, in the input's pixel format."))
+        .output(Port::image("resized").doc("The resized image, in the input's pixel format."))
         .param(Param::Int("width", 320)
                    .range(0, kMaxSide)
                    .unit("px")
@@ -73,12 +73,12 @@ class Resize : public Node {
     if (w == 0) w = scaled_side(h, in.width(), in.height());
     if (h == 0) h = scaled_side(w, in.height(), in.width());
     if (w == in.width() && h == in.height()) {
-      ctx.forward("image", packet);
+      ctx.forward("resized", packet);
       return;
     }
     const bool depth =
         in.format() == SACCADE_PIXEL_DEPTH16 || in.format() == SACCADE_PIXEL_DEPTH32F;
-    OutputImage out = ctx.alloc_image("image", w, h, in.format());
+    OutputImage out = ctx.alloc_image("resized", w, h, in.format());
     cv::Mat dst = cv_view(out);
     cv::resize(cv_view(in), dst, dst.size(), 0, 0, depth ? cv::INTER_NEAREST : interpolation_);
     if (!same_buffer(dst, out))

@@ -2,7 +2,8 @@
 // ref = x on the first frame (Ratajczak et al. 2016, §III.C "Step 2 – Preprocessing", eq. (1):
 // α = 0.8 for the grayscaled color stream, 0.2 for depth).
 //
-// Ports: in `image` (GRAY8, GRAY16, GRAY32F, RGB8, BGR8, DEPTH16, DEPTH32F) → out `reference`.
+// Ports: in `image` (GRAY8, GRAY16, GRAY32F, RGB8, BGR8, DEPTH16, DEPTH32F)
+//        → out `reference`.
 // Output format:
 //   - gray inputs, and color inputs with `grayscale`: GRAY32F in the input's gray-level units
 //     (GRAY8 input → values in [0, 255]; no rescaling). Color is converted to gray with OpenCV's

@@ -1,7 +1,7 @@
 // saccade.image.threshold — keeps the pixels above a threshold, fixed or relative to the
 // image's maximum.
 //
-// Ports: in `image` (GRAY8, GRAY16, GRAY32F) → out `image` (GRAY8 when output = binary,
+// Ports: in `image` (GRAY8, GRAY16, GRAY32F) → out `thresholded` (GRAY8 when output = binary,
 //        otherwise the input's format).
 // Params:
 //   mode      enum fixed|relative (default relative)
@@ -40,7 +40,7 @@ class Threshold : public Node {
         .input(Port::image("image", {SACCADE_PIXEL_GRAY8, SACCADE_PIXEL_GRAY16,
                                      SACCADE_PIXEL_GRAY32F})
                    .doc("Gray image or map."))
-        .output(Port::image("image", {SACCADE_PIXEL_GRAY8, SACCADE_PIXEL_GRAY16,
+        .output(Port::image("thresholded", {SACCADE_PIXEL_GRAY8, SACCADE_PIXEL_GRAY16,
                                       SACCADE_PIXEL_GRAY32F})
                     .doc("GRAY8 mask (0/255) for output = binary, else the kept values in the "
                          "input's format."))
@@ -66,7 +66,7 @@ class Threshold : public Node {
 
   void process(Context& ctx) {
     const ImageView in = ctx.image("image");
-    OutputImage out = ctx.alloc_image("image", in.width(), in.height(),
+    OutputImage out = ctx.alloc_image("thresholded", in.width(), in.height(),
                                       binary_ ? SACCADE_PIXEL_GRAY8 : in.format());
     if (in.has_intrinsics()) out.set_intrinsics(in.intrinsics());
     switch (in.format()) {

@@ -24,11 +24,12 @@
 //           .name("Invert").version("1.0.0").summary("255 - x for GRAY8 images")
 //           .vendor("Example").license("Apache-2.0").flags(SACCADE_NODE_DETERMINISTIC)
 //           .input(saccade::Port::image("image", {SACCADE_PIXEL_GRAY8}).doc("input"))
-//           .output(saccade::Port::image("image", {SACCADE_PIXEL_GRAY8}).doc("inverted"));
+//           .output(saccade::Port::image("inverted", {SACCADE_PIXEL_GRAY8}).doc("255 - x"));
 //     }
 //     void process(saccade::Context& ctx) {
 //       saccade::ImageView in = ctx.image("image");
-//       saccade::OutputImage out = ctx.alloc_image("image", in.width(), in.height(), in.format());
+//       saccade::OutputImage out =
+//           ctx.alloc_image("inverted", in.width(), in.height(), in.format());
 //       for (uint32_t y = 0; y < in.height(); ++y)
 //         for (uint32_t x = 0; x < in.width(); ++x) out.row(y)[x] = 255 - in.row(y)[x];
 //     }
