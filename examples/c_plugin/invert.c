@@ -5,7 +5,7 @@
  * defaults (0, 255) this is the photographic negative, out = 255 - in.
  *
  *   ports:  in  image  saccade.image GRAY8
- *           out image  saccade.image GRAY8
+ *           out inverted saccade.image GRAY8
  *   params: low  int [0, 255] = 0    lower end of the range
  *           high int [0, 255] = 255  upper end of the range (must be >= low)
  *
@@ -13,7 +13,7 @@
  *     negative:
  *       plugin: org.example.c.invert
  *       inputs: { image: camera.gray }
- *       params: { low: 16, high: 235 }
+ *       params: { low: 16, high: 235 }     # later nodes read negative.inverted
  *
  * Read this file top to bottom as a tutorial: it shows everything a library must provide — the
  * static descriptor (ports and params as plain data), the instance lifecycle, error reporting
@@ -48,11 +48,12 @@ static const saccade_port_desc_t port_in = {
     "The image to invert; any size, rows may be padded."};
 
 static const saccade_port_desc_t port_out = {
-    sizeof(saccade_port_desc_t), "image", SACCADE_PORT_OUTPUT, SACCADE_TYPE_IMAGE,
+    sizeof(saccade_port_desc_t), "inverted", SACCADE_PORT_OUTPUT, SACCADE_TYPE_IMAGE,
     gray8_only, 1, 0, "The inverted image, same size and timestamp as the input."};
 
 /* Inputs and outputs in one list; process() indexes each direction separately, so `image` is
- * input 0 and output 0. */
+ * input 0 and `inverted` output 0. Names are unique across both directions: a graph refers to
+ * an output as `node.port`. */
 static const saccade_port_desc_t *const ports[] = {&port_in, &port_out};
 
 /* Parameter indices: the host passes values to create() in descriptor order. */

@@ -16,9 +16,9 @@ rng = np.random.default_rng(7)
 cv2.imwrite(sys.argv[1], rng.integers(0, 256, size=(23, 37), dtype=np.uint8))
 PY
 
-"$saccade" node org.example.c.invert --input "image=$work/in.png" --output "image=$work/neg.png"
+"$saccade" node org.example.c.invert --input "image=$work/in.png" --output "inverted=$work/neg.png"
 "$saccade" node org.example.c.invert --param low=50 --param high=200 \
-  --input "image=$work/in.png" --output "image=$work/range.png"
+  --input "image=$work/in.png" --output "inverted=$work/range.png"
 
 "$py" - "$work" <<'PY'
 import sys, cv2, numpy as np
@@ -34,7 +34,7 @@ PY
 
 # Cross-param rule: low > high must be refused with a message, not produce an image.
 if "$saccade" node org.example.c.invert --param low=200 --param high=50 \
-     --input "image=$work/in.png" --output "image=$work/bad.png" 2>"$work/bad.err"; then
+     --input "image=$work/in.png" --output "inverted=$work/bad.png" 2>"$work/bad.err"; then
   echo "invert: low=200 high=50 was accepted" >&2; exit 1
 fi
 grep -q "low" "$work/bad.err" && grep -q "high" "$work/bad.err" ||
