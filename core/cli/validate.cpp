@@ -1,0 +1,91 @@
+// The `saccade validate ID|LIB.so[:ID] [--json|--junit] [--timeout SEC] [--check PATTERN]` verb:
+// runs the conformance checks (sdk/conformance) on a plugin library, each check in its own child
+// process, and prints the results as text, JSON or JUnit XML. Exits 1 if any check failed,
+// crashed or timed out. The checks are described in docs/conformance.md.
+#include "common.hpp"
+#include "verbs.hpp"
+
+#include <saccade/conformance.hpp>
+
+#include <filesystem>
+#include <iostream>
+#include <memory>
+
+namespace saccade::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct ValidateOptions {
+  std::string target;
+  bool json = false;
+  bool junit = false;
+  bool list = false;
+  double timeout_s = 10;
+  std::string pattern;
+};
+
+void run_validate(const ValidateOptions& o) {
+  namespace conf = saccade::conformance;
+  if (o.list) {
+    for (const auto& c : conf::checks())
+      std::cout << c.name << (c.per_node ? "  (per node)  " : "  (library)   ") << c.summary << "\n";
+    return;
+  }
+  if (o.target.empty()) throw Error("validate: give a node id or a plugin library (LIB.so)");
+  if (o.json && o.junit) throw Error("validate: --json and --junit are exclusive");
+  if (!(o.timeout_s > 0)) throw Error("validate: --timeout must be positive, got " + std::to_string(o.timeout_s));
+
+  conf::Options options;
+  options.timeout_s = o.timeout_s;
+  options.pattern = o.pattern;
+  fs::path library;
+  if (looks_like_library(o.target)) {
+    // The library is never loaded here: only the check processes touch plugin code.
+    std::string file = o.target;
+    auto colon = file.rfind(':');
+    if (colon != std::string::npos && !fs::exists(file) && fs::exists(file.substr(0, colon))) {
+      options.node = file.substr(colon + 1);
+      file = file.substr(0, colon);
+    }
+    if (!fs::exists(file)) throw Error("validate: " + file + ": no such file");
+    library = file;
+  } else {
+    auto resolved = resolve_nodes(o.target);
+    if (resolved.nodes.empty()) throw Error("validate: unknown plugin '" + o.target + "'");
+    library = resolved.nodes.front()->library->path();
+    options.node = o.target;
+  }
+  bool matched = false;
+  for (const auto& c : conf::checks()) matched |= conf::matches(o.pattern, c.name);
+  if (!matched)
+    throw Error("validate: --check '" + o.pattern +
+                "' matches no check (saccade validate --list-checks shows them)");
+
+  const auto results = conf::run(library, options);
+  if (o.json) std::cout << conf::report_json(library, results);
+  else if (o.junit) std::cout << conf::report_junit(library, results);
+  else std::cout << conf::report_text(library, results);
+  std::cout.flush();
+  if (conf::has_failures(results)) exit_with(1);
+}
+
+}  // namespace
+
+void add_validate_verb(CLI::App& app) {
+  auto o = std::make_shared<ValidateOptions>();
+  CLI::App* verb = app.add_subcommand(
+      "validate", "Check a plugin against the Saccade conformance suite (each check in a child process)");
+  verb->add_option("target", o->target, "Node id, plugin library (LIB.so), or LIB.so:ID for one node");
+  verb->add_flag("--json", o->json, "Print the results as JSON");
+  verb->add_flag("--junit", o->junit, "Print the results as JUnit XML");
+  verb->add_option("--timeout", o->timeout_s, "Seconds each check may take before it is killed")
+      ->capture_default_str();
+  verb->add_option("--check", o->pattern,
+                   "Run only the checks matching this glob (e.g. 'dataflow.*'); a plain word is a prefix");
+  verb->add_flag("--list-checks", o->list, "List the checks and exit");
+  verb->callback([o] { run_validate(*o); });
+}
+
+}  // namespace saccade::cli
