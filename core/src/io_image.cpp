@@ -158,25 +158,34 @@ PacketRef read_image(PacketFactory& packets, uint64_t pool, const std::filesyste
   return packet;
 }
 
+std::string image_write_problem(int32_t format, const std::filesystem::path& path) {
+  const int type = cv_type(format);
+  if (type < 0) return "unknown pixel format " + std::to_string(format);
+  const std::string name = pixel_format_name(format);
+  const std::string ext = io_detail::extension(path);
+  const int depth = CV_MAT_DEPTH(type);
+  const bool color = CV_MAT_CN(type) == 3;
+  if (!has_extension(path, {"png", "jpg", "jpeg", "bmp", "ppm", "pgm", "pnm", "tif", "tiff", "exr"}))
+    return "." + ext + " is not an image file extension OpenCV writes";
+  if (depth == CV_32F && !has_extension(path, {"tif", "tiff", "exr"}))
+    return name + " images hold float values that ." + ext +
+           " cannot store without rescaling; write .tiff or .exr instead";
+  if (depth == CV_16U && !has_extension(path, {"png", "pgm", "pnm", "tif", "tiff"}))
+    return name + " images are 16-bit; ." + ext +
+           " cannot store them; write .png, .pgm or .tiff instead";
+  if (depth == CV_8U && has_extension(path, {"exr"}))
+    return name + " images are 8-bit; EXR stores float maps; write .png instead";
+  if (color && has_extension(path, {"pgm"}))
+    return name + " is a color format; .pgm is gray only; write .ppm or .png instead";
+  if (!color && has_extension(path, {"ppm"}))
+    return name + " is a gray format; .ppm is color only; write .pgm or .png instead";
+  return "";
+}
+
 void write_image(const saccade_image_t& image, const std::filesystem::path& path) {
   cv::Mat src = view(image, path);
-  const std::string name = pixel_format_name(image.format);
-  const std::string ext = io_detail::extension(path);
-  const bool is_float = src.depth() == CV_32F;
-  const bool is_16 = src.depth() == CV_16U;
-  if (is_float && !has_extension(path, {"tif", "tiff", "exr"}))
-    fail(path, name + " images hold float values that ." + ext +
-                   " cannot store without rescaling; write .tiff or .exr instead (or rescale "
-                   "first, e.g. with saccade.image.normalize)");
-  if (is_16 && !has_extension(path, {"png", "pgm", "pnm", "tif", "tiff"}))
-    fail(path, name + " images are 16-bit; ." + ext +
-                   " cannot store them; write .png, .pgm or .tiff instead");
-  if (!is_float && !is_16 && has_extension(path, {"exr"}))
-    fail(path, name + " images are 8-bit; EXR stores float maps; write .png instead");
-  if (src.channels() == 3 && has_extension(path, {"pgm"}))
-    fail(path, name + " is a color format; .pgm is gray only; write .ppm or .png instead");
-  if (src.channels() == 1 && has_extension(path, {"ppm"}))
-    fail(path, name + " is a gray format; .ppm is color only; write .pgm or .png instead");
+  const std::string problem = image_write_problem(image.format, path);
+  if (!problem.empty()) fail(path, problem);
 
   cv::Mat out = src;
   if (image.format == SACCADE_PIXEL_RGB8) cv::cvtColor(src, out, cv::COLOR_RGB2BGR);

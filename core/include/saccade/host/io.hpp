@@ -80,6 +80,9 @@ PacketRef read_text(PacketFactory& packets, uint64_t pool, const std::filesystem
 // .tiff; GRAY32F/DEPTH32F to .tif .tiff .exr only (a float map written to PNG is refused with
 // a message suggesting .tiff; nothing is rescaled implicitly).
 void write_image(const saccade_image_t& image, const std::filesystem::path& path);
+// Why an image of `format` cannot be written to `path` ("" when it can), e.g.
+// "GRAY32F images hold float values that .png cannot store without rescaling; write .tiff or .exr instead".
+std::string image_write_problem(int32_t format, const std::filesystem::path& path);
 void write_audio(const saccade_audio_t& audio, const std::filesystem::path& path);
 void write_points(const saccade_points_t& points, const std::filesystem::path& path,
                   bool ascii);
