@@ -25,7 +25,7 @@ echo "demo: temporal_blend on $scene"
 
 echo "demo: threshold (relative, 0.6 of the maximum) on the reference"
 "$saccade" node saccade.image.threshold --param mode=relative --param fraction=0.6 \
-  --param output=binary --input "image=$out/reference.tiff" --output "image=$out/mask.png"
+  --param output=binary --input "image=$out/reference.tiff" --output "thresholded=$out/mask.png"
 
 echo "demo: outputs"
 echo "  reference image (GRAY32F): $out/reference.tiff"
