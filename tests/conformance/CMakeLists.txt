@@ -1,0 +1,50 @@
+# Conformance tests: deliberately broken plugins (broken/), a known-good one (good/), a doctest
+# executable asserting that the right check reports each defect, and `saccade validate` on every
+# plugin the project builds.
+set(SACCADE_CONFORMANCE_TEST_PLUGIN_DIR ${CMAKE_CURRENT_BINARY_DIR}/plugins)
+
+file(GLOB _broken_sources CONFIGURE_DEPENDS
+  ${CMAKE_CURRENT_SOURCE_DIR}/broken/*.c ${CMAKE_CURRENT_SOURCE_DIR}/broken/*.cpp)
+set(_test_plugins "")
+foreach(src ${_broken_sources} ${CMAKE_CURRENT_SOURCE_DIR}/good/good.c)
+  get_filename_component(stem ${src} NAME_WE)
+  if(src MATCHES "/good/")
+    set(target conformance_good)
+  else()
+    set(target broken_${stem})
+  endif()
+  if(stem STREQUAL "extra_export")
+    # Deliberately without saccade_add_plugin: default visibility, no version script.
+    add_library(${target} MODULE ${src})
+    target_link_libraries(${target} PRIVATE Saccade::sdk)
+    set_target_properties(${target} PROPERTIES PREFIX "lib"
+      LIBRARY_OUTPUT_DIRECTORY ${SACCADE_CONFORMANCE_TEST_PLUGIN_DIR})
+  else()
+    saccade_add_plugin(NAME ${target} SOURCES ${src}
+      OUTPUT_DIRECTORY ${SACCADE_CONFORMANCE_TEST_PLUGIN_DIR})
+  endif()
+  target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/broken)
+  list(APPEND _test_plugins ${target})
+endforeach()
+
+add_executable(saccade_conformance_tests ${CMAKE_SOURCE_DIR}/tests/doctest_main.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/conformance_test.cpp)
+target_link_libraries(saccade_conformance_tests PRIVATE saccade_conformance doctest::doctest
+  nlohmann_json::nlohmann_json)
+target_compile_definitions(saccade_conformance_tests PRIVATE
+  SACCADE_CONFORMANCE_TEST_PLUGIN_DIR="${SACCADE_CONFORMANCE_TEST_PLUGIN_DIR}"
+  SACCADE_EXECUTABLE="$<TARGET_FILE:saccade>")
+add_dependencies(saccade_conformance_tests saccade ${_test_plugins})
+add_test(NAME conformance COMMAND saccade_conformance_tests)
+
+# Every plugin the project builds must pass `saccade validate`.
+get_property(_first_party GLOBAL PROPERTY SACCADE_FIRST_PARTY_PLUGINS)
+set(_validated ${_first_party})
+if(TARGET saccade_example_c)
+  list(APPEND _validated saccade_example_c)
+endif()
+foreach(t ${_validated})
+  if(TARGET ${t})
+    add_test(NAME validate.${t} COMMAND saccade validate $<TARGET_FILE:${t}>)
+  endif()
+endforeach()
