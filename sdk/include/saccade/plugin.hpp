@@ -614,14 +614,16 @@ class Packet {
     if (bpp == 0) fail("unknown pixel format " + std::to_string(im->format));
     if (port_->format_count > 0) {
       bool accepted = false;
-      std::string list;
-      for (uint32_t k = 0; k < port_->format_count; ++k) {
+      for (uint32_t k = 0; k < port_->format_count; ++k)
         accepted = accepted || port_->formats[k] == im->format;
-        list += (k ? ", " : "") + std::string(format_name(port_->formats[k]));
-      }
-      if (!accepted)
+      if (!accepted) {
+        // Built only on failure: the accepted path must not allocate (steady state).
+        std::string list;
+        for (uint32_t k = 0; k < port_->format_count; ++k)
+          list += (k ? ", " : "") + std::string(format_name(port_->formats[k]));
         fail(std::string("pixel format ") + format_name(im->format) + " is not accepted (" +
              list + ")");
+      }
     }
     if (im->width == 0 || im->height == 0)
       fail("empty image (" + std::to_string(im->width) + "x" + std::to_string(im->height) + ")");
