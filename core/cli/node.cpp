@@ -33,7 +33,8 @@ struct NodeOptions {
   std::vector<std::string> params;   // k=v
   std::vector<std::string> inputs;   // port=FILE
   std::vector<std::string> outputs;  // port=FILE
-  int64_t frames = 0;     // 0 = as many as the inputs have (1 without inputs)
+  int64_t frames = 0;     // with frames_given; else as many as the inputs have (1 without)
+  bool frames_given = false;
   double fps = 30.0;
   bool pcd_ascii = false;
   bool quiet = false;
@@ -149,13 +150,15 @@ std::string describe_packet(const host::PacketRef& p) {
 }
 
 std::shared_ptr<const host::NodeInfo> pick_node(const NodeOptions& o) {
-  if (o.node_id.empty()) return resolve_node(o.node);
   const Resolved r = resolve_nodes(o.node);
   std::string ids;
   for (const auto& n : r.nodes) {
-    if (o.node_id == n->descriptor->id) return n;
+    if (o.node_id.empty() ? r.nodes.size() == 1 : o.node_id == n->descriptor->id) return n;
     ids += (ids.empty() ? "" : ", ") + std::string(n->descriptor->id);
   }
+  if (o.node_id.empty())
+    throw Error(o.node + " provides " + std::to_string(r.nodes.size()) + " nodes (" + ids +
+                "); choose one with --node ID");
   throw Error("--node " + o.node_id + ": " + o.node + " has no such node; it has " + ids);
 }
 
@@ -231,8 +234,6 @@ void run_node(const NodeOptions& o) {
       throw Error("--output " + name + "=" + file + ": the same file is given to another output");
     output_files[i] = file;
   }
-  if (o.outputs.empty() && !ports.outputs.empty() && !o.quiet)
-    warn(std::string("no --output given; the node's outputs are: ") + port_list(ports.outputs));
 
   // Frames: inputs with several files must agree; an input with one file is reused.
   int64_t sequence = 0;
@@ -247,15 +248,19 @@ void run_node(const NodeOptions& o) {
     sequence = n;
     sequence_port = ports.inputs[i]->name;
   }
-  if (o.frames < 0) throw Error("--frames " + std::to_string(o.frames) + ": must be at least 1");
+  if (o.frames_given && o.frames < 1)
+    throw Error("--frames " + std::to_string(o.frames) + ": must be at least 1");
   if (!(o.fps > 0)) throw Error("--fps " + std::to_string(o.fps) + ": must be positive");
   int64_t frames = sequence ? sequence : 1;
-  if (o.frames > 0) {
+  if (o.frames_given) {
     if (sequence && o.frames > sequence)
       throw Error("--frames " + std::to_string(o.frames) + ": input '" + sequence_port +
                   "' has only " + std::to_string(sequence) + " files");
     frames = o.frames;
   }
+
+  if (o.outputs.empty() && !ports.outputs.empty() && !o.quiet)
+    warn(std::string("no --output given; the node's outputs are: ") + port_list(ports.outputs));
 
   auto packets = std::make_shared<host::PacketFactory>();
   host::InstanceOptions options;
@@ -331,7 +336,7 @@ void add_node_verb(CLI::App& app) {
                   "Output file PORT=FILE (repeatable); with several frames a frame index is "
                   "inserted before the extension: out.png -> out_0000.png, out_0001.png, ...")
       ->allow_extra_args(false);
-  cmd->add_option("--frames", opts->frames,
+  CLI::Option* frames = cmd->add_option("--frames", opts->frames,
                   "Number of process calls (default: the number of files of the inputs, 1 "
                   "without inputs; with only single-file inputs, the files are reused)");
   cmd->add_option("--fps", opts->fps,
@@ -357,7 +362,10 @@ void add_node_verb(CLI::App& app) {
       formats_table() +
       "  An image port gets the first of the listed pixel formats that it accepts; a file whose "
       "bit depth the port does not accept is refused (nothing is rescaled).");
-  cmd->callback([opts] { run_node(*opts); });
+  cmd->callback([opts, frames] {
+    opts->frames_given = frames->count() > 0;
+    run_node(*opts);
+  });
 }
 
 }  // namespace saccade::cli
