@@ -82,11 +82,25 @@ TEST_CASE("a segfault in process is reported as crashed with the signal") {
   const auto& r = validate("broken_crash_process");
   const auto& x = result(r, "dataflow.outputs_well_formed");
   CHECK_OUTCOME(x, conf::Outcome::crashed);
-  CHECK(contains(x.message, "SIGSEGV"));
+  // "SIGSEGV (Segmentation fault)", or under AddressSanitizer its "SEGV on unknown address".
+  CHECK(contains(x.message, "SEGV"));
   // Checks that never call process are unaffected: the crash is attributed precisely.
   CHECK_OUTCOME(result(r, "library.loads"), conf::Outcome::passed);
   CHECK_OUTCOME(result(r, "descriptor.params"), conf::Outcome::passed);
   CHECK_OUTCOME(result(r, "lifecycle.create_destroy"), conf::Outcome::passed);
+}
+
+TEST_CASE("a crash in create with a legal boundary value is attributed to that value") {
+  const auto& r = validate("broken_crash_on_boundary");
+  const auto& x = result(r, "params.out_of_range");
+  CHECK_OUTCOME(x, conf::Outcome::crashed);
+  CHECK(contains(x.message, "while: create with gain = 2 (the max value)"));
+  CHECK_OUTCOME(result(r, "lifecycle.create_destroy"), conf::Outcome::passed);
+}
+
+TEST_CASE("a crash or hang names the call it happened in") {
+  const auto& x = result(validate("broken_crash_process"), "dataflow.odd_sizes");
+  CHECK(contains(x.message, "while: process on 1x1 GRAY8 image"));
 }
 
 TEST_CASE("a default outside its range fails descriptor.params naming the param") {
@@ -177,6 +191,7 @@ TEST_CASE("a hanging process is killed and reported as timeout") {
   const auto& x = result(r, "dataflow.outputs_well_formed");
   CHECK_OUTCOME(x, conf::Outcome::timeout);
   CHECK(contains(x.message, "within 1 s"));
+  CHECK(contains(x.message, "while: process on 64x48 GRAY8 image"));
   CHECK(conf::has_failures(r));
 }
 

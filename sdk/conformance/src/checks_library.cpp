@@ -352,7 +352,7 @@ saccade_value_t typed(int32_t type) {
 // a message.
 std::string try_create(Context& ctx, const host::ParamValues& pv, const std::string& what) {
   try {
-    auto inst = make_instance(ctx, std::make_shared<host::PacketFactory>(), &pv);
+    auto inst = make_instance(ctx, std::make_shared<host::PacketFactory>(), &pv, false);
   } catch (const CheckSkip&) {
     // create refused the value with a message: acceptable.
   } catch (const CheckFailure& e) {
@@ -461,6 +461,7 @@ Verdict params_out_of_range(Context& ctx) {
         continue;
       }
       ++creates;
+      breadcrumb("create with " + n + " = " + text + " (the " + what + " value)");
       auto problem = try_create(ctx, pv, "create with " + n + "=" + text);
       if (!problem.empty()) create_problems.push_back(problem);
     }

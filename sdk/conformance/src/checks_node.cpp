@@ -47,6 +47,7 @@ void need_synthesizable(const saccade_node_descriptor_t& d) {
 
 // A lifecycle call: failures with a message are returned, without one they fail the check.
 std::string lifecycle(NodeInstance& n, const char* what, void (NodeInstance::*fn)()) {
+  breadcrumb(what);
   try {
     (n.*fn)();
   } catch (const host::NodeError& e) {

@@ -92,6 +92,10 @@ struct CheckSkip : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// Records what the check is doing now (in memory shared with the parent), so that a crash or
+// a hang can be reported with the call that caused it: "while: process on a 1x1 GRAY8 image".
+void breadcrumb(const std::string& what);
+
 // ---- instances -------------------------------------------------------------------------------
 
 // Default params with REQUIRED ones filled with plausible values.
@@ -102,7 +106,8 @@ host::ParamValues default_params(const saccade_node_descriptor_t& d);
 // exception escapes.
 std::unique_ptr<host::NodeInstance> make_instance(Context& ctx,
                                                   std::shared_ptr<host::PacketFactory> packets,
-                                                  const host::ParamValues* params = nullptr);
+                                                  const host::ParamValues* params = nullptr,
+                                                  bool set_breadcrumb = true);
 
 // Result of one process call as seen by a check.
 struct Call {

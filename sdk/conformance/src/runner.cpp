@@ -8,6 +8,7 @@
 #include <fnmatch.h>
 #include <poll.h>
 #include <signal.h>
+#include <sys/mman.h>
 #include <sys/types.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -35,6 +36,18 @@ const char* outcome_name(Outcome o) {
 }
 
 namespace detail {
+
+namespace {
+constexpr size_t kCrumbSize = 512;
+char* g_crumb = nullptr;  // shared with the parent; set in the child only
+}  // namespace
+
+void breadcrumb(const std::string& what) {
+  if (!g_crumb) return;
+  const size_t n = std::min(what.size(), kCrumbSize - 1);
+  std::memcpy(g_crumb, what.data(), n);
+  g_crumb[n] = '\0';
+}
 
 std::unique_ptr<RawLibrary> RawLibrary::open(const std::string& path, std::string& error) {
   std::unique_ptr<RawLibrary> lib(new RawLibrary);
@@ -195,6 +208,27 @@ std::string excerpt(const std::string& s, size_t max, bool tail) {
   return t;
 }
 
+// The most telling line of a child's stderr (a sanitizer's verdict, std::terminate's message),
+// or else its tail.
+std::string stderr_summary(const std::string& err) {
+  for (const char* key : {"ERROR: AddressSanitizer", "runtime error:", "terminate called",
+                          "WARNING: ThreadSanitizer", "ERROR: LeakSanitizer"}) {
+    auto at = err.find(key);
+    if (at == std::string::npos) continue;
+    auto begin = err.rfind('\n', at);
+    begin = begin == std::string::npos ? 0 : begin + 1;
+    auto end = err.find('\n', at);
+    std::string line = err.substr(begin, end == std::string::npos ? std::string::npos : end - begin);
+    // std::terminate prints the exception's what() on the next line.
+    if (std::string(key) == "terminate called" && end != std::string::npos) {
+      auto next = err.find('\n', end + 1);
+      line += " " + err.substr(end + 1, next == std::string::npos ? std::string::npos : next - end - 1);
+    }
+    return excerpt(line, 400, false);
+  }
+  return excerpt(err, 400, true);
+}
+
 struct ChildOutput {
   Verdict verdict;
   std::string stdout_bytes;
@@ -207,6 +241,10 @@ ChildOutput run_in_child(const std::function<nlohmann::json()>& body, double tim
   if (pipe2(result_pipe, O_CLOEXEC) != 0 || pipe2(out_pipe, O_CLOEXEC) != 0 ||
       pipe2(err_pipe, O_CLOEXEC) != 0)
     return {fail(std::string("cannot create pipes: ") + strerror(errno)), {}};
+  auto* crumb = static_cast<char*>(mmap(nullptr, detail::kCrumbSize, PROT_READ | PROT_WRITE,
+                                         MAP_SHARED | MAP_ANONYMOUS, -1, 0));
+  if (crumb == MAP_FAILED) crumb = nullptr;
+  if (crumb) crumb[0] = '\0';
   fflush(stdout);
   fflush(stderr);
   pid_t pid = fork();
@@ -219,6 +257,7 @@ ChildOutput run_in_child(const std::function<nlohmann::json()>& body, double tim
     dup2(out_pipe[1], STDOUT_FILENO);
     dup2(err_pipe[1], STDERR_FILENO);
     signal(SIGPIPE, SIG_DFL);
+    detail::g_crumb = crumb;
     std::string text;
     try {
       text = body().dump();
@@ -299,22 +338,27 @@ ChildOutput run_in_child(const std::function<nlohmann::json()>& body, double tim
   }
   if (timed_out) waitpid(pid, &status, 0);
 
+  std::string doing;
+  if (crumb) {
+    crumb[detail::kCrumbSize - 1] = '\0';
+    if (crumb[0]) doing = std::string(" while: ") + crumb;
+    munmap(crumb, detail::kCrumbSize);
+  }
   ChildOutput co;
   co.stdout_bytes = out;
-  const std::string err_note =
-      err.empty() ? std::string() : "; stderr: " + excerpt(err, 400, true);
+  const std::string err_note = err.empty() ? std::string() : "; stderr: " + stderr_summary(err);
   if (timed_out) {
     char t[64];
     snprintf(t, sizeof t, "%g", timeout_s);
     co.verdict = {Outcome::timeout,
-                  std::string("did not finish within ") + t + " s (killed); a node call hangs" +
-                      err_note};
+                  std::string("did not finish within ") + t + " s (killed)" +
+                      (doing.empty() ? "; a node call hangs" : doing) + err_note};
     return co;
   }
   if (WIFSIGNALED(status)) {
     co.verdict = {Outcome::crashed,
                   "the check process was killed by " + signal_description(WTERMSIG(status)) +
-                      err_note};
+                      doing + err_note};
     return co;
   }
   if (result.empty()) {
@@ -323,7 +367,7 @@ ChildOutput run_in_child(const std::function<nlohmann::json()>& body, double tim
                   "the check process exited with status " + std::to_string(code) +
                       " before reporting (the plugin called exit/abort, or a sanitizer stopped "
                       "it)" +
-                      err_note};
+                      doing + err_note};
     return co;
   }
   try {

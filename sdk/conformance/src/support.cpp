@@ -49,7 +49,8 @@ host::ParamValues default_params(const saccade_node_descriptor_t& d) {
 
 std::unique_ptr<host::NodeInstance> make_instance(Context& ctx,
                                                   std::shared_ptr<host::PacketFactory> packets,
-                                                  const host::ParamValues* params) {
+                                                  const host::ParamValues* params,
+                                                  bool set_breadcrumb) {
   auto info = ctx.node_info();
   if (!info) throw CheckSkip("the host refuses the library: " + ctx.host_error());
   host::ParamValues pv = params ? *params : default_params(*info->descriptor);
@@ -59,6 +60,7 @@ std::unique_ptr<host::NodeInstance> make_instance(Context& ctx,
                     "' has no default and the validator cannot make up a value");
   host::InstanceOptions options;
   options.name = ctx.node_id;
+  if (set_breadcrumb) breadcrumb("create");
   options.log = [](const std::string&, int32_t, const std::string&) {};
   try {
     return std::make_unique<host::NodeInstance>(info, pv.c_values(), std::move(packets), options);
@@ -77,6 +79,7 @@ std::unique_ptr<host::NodeInstance> make_instance(Context& ctx,
 Call call_process(host::NodeInstance& node, const std::vector<std::vector<PacketRef>>& in,
                   int64_t timestamp_ns, const std::string& what) {
   Call c;
+  breadcrumb("process on " + what);
   try {
     c.result = node.process(in, timestamp_ns);
     c.status = c.result.status;

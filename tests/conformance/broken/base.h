@@ -198,8 +198,11 @@ static const saccade_node_t *base_create(const saccade_node_factory_t *f, const 
   return &s->node;
 }
 
+#ifndef BROKEN_CREATE
+#define BROKEN_CREATE base_create
+#endif
 static const saccade_node_factory_t base_factory = {sizeof(saccade_node_factory_t), base_count,
-                                                    base_descriptor_at, base_create};
+                                                    base_descriptor_at, BROKEN_CREATE};
 
 static int base_refs = 0;
 static bool base_init(const char *path) {
