@@ -508,7 +508,9 @@ std::shared_ptr<Library> Library::open(const fs::path& path) {
   lib->path_ = path;
 
   dlerror();
-  lib->handle_ = dlopen(where.c_str(), RTLD_NOW | RTLD_LOCAL);
+  // An absolute path: a bare "libfoo.so" would make dlopen search the system library path
+  // instead of the current directory.
+  lib->handle_ = dlopen(fs::absolute(path).c_str(), RTLD_NOW | RTLD_LOCAL);
   if (lib->handle_ == nullptr) {
     const char* why = dlerror();
     throw LoadError(where + ": cannot be loaded: " + (why ? why : "unknown dlopen error"));

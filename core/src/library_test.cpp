@@ -129,6 +129,21 @@ TEST_CASE("a valid library loads with both descriptors and its entry data") {
   CHECK(lib->factory().count(&lib->factory()) == 2u);
 }
 
+TEST_CASE("a bare file name is loaded from the current directory, not the system path") {
+  const fs::path previous = fs::current_path();
+  fs::current_path(SACCADE_TEST_PLUGIN_DIR);
+  std::string error;
+  size_t nodes = 0;
+  try {
+    nodes = Library::open("libtest_valid.so")->descriptors().size();
+  } catch (const LoadError& e) {
+    error = e.what();
+  }
+  fs::current_path(previous);
+  CHECK(error == "");
+  CHECK(nodes == 2);
+}
+
 TEST_CASE("init and deinit are paired, also for two loads of one library") {
   const fs::path log = fs::temp_directory_path() / ("saccade_init_log_" + std::to_string(getpid()));
   fs::remove(log);
