@@ -205,6 +205,9 @@ PcdHeader parse_header(const std::filesystem::path& path, const std::string& tex
     h.columns += f.count;
   }
   const uint64_t wh = static_cast<uint64_t>(h.width) * h.height;
+  if (wh > UINT32_MAX)
+    fail(path, "WIDTH x HEIGHT = " + std::to_string(h.width) + " x " + std::to_string(h.height) +
+                   " is more points than a cloud can hold (4294967295)");
   if (!h.has_points) h.points = static_cast<uint32_t>(wh);
   if (wh != h.points)
     fail(path, "POINTS " + std::to_string(h.points) + " is not WIDTH x HEIGHT = " +
@@ -264,6 +267,18 @@ PacketRef read_points(PacketFactory& packets, uint64_t pool, const std::filesyst
   if (m.color) bits |= SACCADE_POINT_RGB;
   if (m.ring) bits |= SACCADE_POINT_RING;
 
+  // Check the data can hold the declared points before allocating for them.
+  const size_t available = text.size() - h.data_offset;
+  const uint64_t needed = static_cast<uint64_t>(h.points) * h.point_size;
+  if (h.data == "binary" && available < needed)
+    fail(path, "binary data truncated: expected " + std::to_string(needed) +
+                   " bytes after the header, found " + std::to_string(available));
+  // ASCII: each point takes at least one byte, so a file cannot make us allocate far more than
+  // its own size.
+  if (h.data == "ascii" && available < h.points)
+    fail(path, "ascii data too short for " + std::to_string(h.points) + " points (" +
+                   std::to_string(available) + " bytes)");
+
   PacketRef packet = packets.points(pool, h.width, h.height, bits);
   if (!packet) fail(path, "could not allocate " + std::to_string(h.points) + " points");
   saccade_points_t& pts = *packet.points();
@@ -274,11 +289,6 @@ PacketRef read_points(PacketFactory& packets, uint64_t pool, const std::filesyst
   };
 
   if (h.data == "binary") {
-    const size_t available = text.size() - h.data_offset;
-    const size_t needed = static_cast<size_t>(h.points) * h.point_size;
-    if (available < needed)
-      fail(path, "binary data truncated: expected " + std::to_string(needed) +
-                     " bytes after the header, found " + std::to_string(available));
     const auto* base = reinterpret_cast<const uint8_t*>(text.data()) + h.data_offset;
     for (uint32_t i = 0; i < h.points; ++i) {
       const uint8_t* src = base + static_cast<size_t>(i) * h.point_size;

@@ -491,6 +491,10 @@ TEST_CASE("bad PCD files are reported with file and line") {
         at + ":5: DATA binary_compressed is not supported; save the cloud as binary or ascii");
   CHECK(error_for("FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 2\nHEIGHT 2\nPOINTS 3\nDATA ascii\n") ==
         at + ": POINTS 3 is not WIDTH x HEIGHT = 2 x 2");
+  CHECK(error_for("FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 100000\nHEIGHT 100000\nDATA ascii\n1 2 3\n") ==
+        at + ": WIDTH x HEIGHT = 100000 x 100000 is more points than a cloud can hold (4294967295)");
+  CHECK(error_for("FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 60000\nHEIGHT 60000\nDATA ascii\n1 2 3\n") ==
+        at + ": ascii data too short for 3600000000 points (6 bytes)");
   CHECK(error_for("FIELDS x y z\nSIZE 4 4 3\nTYPE F F F\nWIDTH 1\nDATA ascii\n1 2 3\n") ==
         at + ":2: field 'z' has SIZE 3, which TYPE F does not allow");
   CHECK(error_for("ply\nformat ascii 1.0\n").rfind(at + ":1: unknown header line 'ply'; not a PCD file?", 0) == 0);
