@@ -44,9 +44,15 @@ json parse(const std::filesystem::path& path) {
 }
 
 void write_json(const std::filesystem::path& path, const json& j) {
+  std::string text;
+  try {
+    text = j.dump(2);
+  } catch (const json::type_error&) {
+    fail(path, "a string is not valid UTF-8; JSON cannot hold it");
+  }
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
   if (!out) fail(path, "cannot open for writing");
-  out << j.dump(2) << '\n';
+  out << text << '\n';
   if (!out) fail(path, "write failed");
 }
 
@@ -296,11 +302,7 @@ void write_text(const saccade_packet_t& packet, const std::filesystem::path& pat
   if (io_detail::has_extension(path, {"json"})) {
     json j = meta(packet);
     j["text"] = value;
-    try {
-      write_json(path, j);
-    } catch (const json::type_error&) {
-      fail(path, "text is not valid UTF-8");
-    }
+    write_json(path, j);
     return;
   }
   std::ofstream out(path, std::ios::binary | std::ios::trunc);

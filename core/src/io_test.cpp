@@ -565,6 +565,10 @@ TEST_CASE("vector and text files") {
   write_packet(*u.get(), dir / "t2.txt");
   std::ifstream in(dir / "t2.txt");
   CHECK(std::string((std::istreambuf_iterator<char>(in)), {}) == "this is the kitchen\n");
+  PacketRef bad = f.text(3, std::string("caf\xe9"));  // Latin-1, not UTF-8
+  CHECK(error_of([&] { write_packet(*bad.get(), dir / "bad.json"); }) ==
+        (dir / "bad.json").string() + ": a string is not valid UTF-8; JSON cannot hold it");
+  CHECK(!fs::exists(dir / "bad.json"));
   write_bytes(dir / "s.json", R"("café")");
   CHECK(std::string(read_packet(f, 0, port("t", SACCADE_TYPE_TEXT, {}), dir / "s.json").text()->data) == "café");
 }
