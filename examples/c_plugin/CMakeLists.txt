@@ -11,9 +11,7 @@ set_target_properties(saccade_example_c PROPERTIES
 target_compile_options(saccade_example_c PRIVATE -Wall -Wextra -pedantic -Werror)
 
 if(BUILD_TESTING)
-  # Conformance, like every plugin the project builds.
-  add_test(NAME example.c_plugin.validate
-           COMMAND saccade validate $<TARGET_FILE:saccade_example_c>)
+  # Conformance is checked with every other plugin (validate.saccade_example_c, tests/conformance).
   # Behaviour, against an independent oracle (numpy: 255 - x, and the clamped range).
   add_test(NAME example.c_plugin.invert
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/invert_test.sh
