@@ -82,8 +82,8 @@ TEST_CASE("a segfault in process is reported as crashed with the signal") {
   const auto& r = validate("broken_crash_process");
   const auto& x = result(r, "dataflow.outputs_well_formed");
   CHECK_OUTCOME(x, conf::Outcome::crashed);
-  // "SIGSEGV (Segmentation fault)", or under AddressSanitizer its "SEGV on unknown address".
-  CHECK(contains(x.message, "SEGV"));
+  // "SIGSEGV (Segmentation fault)"; under the sanitizers, UBSan's verdict on the NULL load.
+  CHECK((contains(x.message, "SIGSEGV") || contains(x.message, "null pointer")));
   // Checks that never call process are unaffected: the crash is attributed precisely.
   CHECK_OUTCOME(result(r, "library.loads"), conf::Outcome::passed);
   CHECK_OUTCOME(result(r, "descriptor.params"), conf::Outcome::passed);

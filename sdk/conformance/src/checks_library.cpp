@@ -54,7 +54,8 @@ bool linker_symbol(const std::string& n) {
   static const std::set<std::string> names = {"_init", "_fini", "__bss_start", "_edata",
                                               "_end", "__end__", "_etext", "__data_start",
                                               "data_start", "__dso_handle"};
-  return names.count(n) > 0;
+  // AddressSanitizer's instrumentation exports ODR indicators of global variables.
+  return names.count(n) > 0 || n.rfind("__odr_asan", 0) == 0 || n.rfind("__asan_", 0) == 0;
 }
 
 template <class Ehdr, class Shdr, class Sym>
@@ -469,7 +470,10 @@ Verdict params_out_of_range(Context& ctx) {
   if (!create_problems.empty()) {
     r.problems.insert(r.problems.end(), create_problems.begin(), create_problems.end());
   }
-  return r.verdict(std::to_string(creates) + " create(s) with boundary values");
+  const std::string created = std::to_string(creates) + " create(s) with boundary values";
+  if (r.tried == 0 && r.problems.empty() && creates > 0)
+    return pass("no bounded param to push out of range; " + created);
+  return r.verdict(created);
 }
 
 Verdict params_ill_typed(Context& ctx) {
