@@ -109,6 +109,8 @@ TEST_CASE("a default outside its range fails descriptor.params naming the param"
   CHECK_OUTCOME(x, conf::Outcome::failed);
   CHECK(contains(x.message, "gain"));
   CHECK_OUTCOME(result(r, "descriptor.fields"), conf::Outcome::passed);
+  // The host refuses such a library, so the behaviour checks cannot run: skipped, not failed.
+  CHECK_OUTCOME(result(r, "dataflow.outputs_well_formed"), conf::Outcome::skipped);
 }
 
 TEST_CASE("a wrong ABI major fails library.abi_version naming both versions") {
@@ -133,6 +135,7 @@ TEST_CASE("writing into an input fails dataflow.inputs_unmodified") {
   const auto& x = result(r, "dataflow.inputs_unmodified");
   CHECK_OUTCOME(x, conf::Outcome::failed);
   CHECK(contains(x.message, "modified its input 'image'"));
+  CHECK(contains(x.message, "the first at row 0, column "));  // the plugin zeroes row 0
   CHECK_OUTCOME(result(r, "dataflow.outputs_well_formed"), conf::Outcome::passed);
 }
 

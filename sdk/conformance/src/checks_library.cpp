@@ -143,7 +143,7 @@ Verdict library_abi_version(Context& ctx) {
   }
   if (v.major != SACCADE_ABI_MAJOR || v.minor > SACCADE_ABI_MINOR) {
     std::string m = "built for Saccade ABI " + built + "; this host supports " +
-                    std::to_string(SACCADE_ABI_MAJOR) + ".0 to " +
+                    std::to_string(SACCADE_ABI_MAJOR) + ".x up to " +
                     std::to_string(SACCADE_ABI_MAJOR) + "." + std::to_string(SACCADE_ABI_MINOR);
     if (!host_refuses) return fail(m + ", but the host loaded it anyway");
     return fail(m + "; the host says: " + host_message);
@@ -316,7 +316,7 @@ Verdict descriptor_params(Context& ctx) {
 
 const saccade_node_descriptor_t* host_descriptor(Context& ctx) {
   auto info = ctx.node_info();
-  if (!info) throw CheckSkip("the host refuses the library: " + ctx.host_error());
+  if (!info) throw CheckSkip("the host does not load the library (see library.loads)");
   return info->descriptor;
 }
 

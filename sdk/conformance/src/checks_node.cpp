@@ -25,7 +25,7 @@ int64_t ts(int frame) { return int64_t(frame) * 33333333 + 1000; }
 
 const saccade_node_descriptor_t& descriptor_of(Context& ctx) {
   auto info = ctx.node_info();
-  if (!info) throw CheckSkip("the host refuses the library: " + ctx.host_error());
+  if (!info) throw CheckSkip("the host does not load the library (see library.loads)");
   return *info->descriptor;
 }
 
@@ -319,11 +319,23 @@ Verdict dataflow_inputs_unmodified(Context& ctx) {
                 ++changed;
                 first = std::min(first, j);
               }
+            std::string where = "the first at byte " + std::to_string(first) + " of the packet";
+            if (auto* im = p.image()) {
+              const size_t data_bytes = size_t(im->stride) * im->height;
+              const size_t bpp = std::max<uint32_t>(host::bytes_per_pixel(im->format), 1);
+              if (b.size() >= data_bytes && first >= b.size() - data_bytes) {
+                const size_t off = first - (b.size() - data_bytes);
+                const size_t row = off / im->stride, col = (off % im->stride) / bpp;
+                where = "the first at row " + std::to_string(row) +
+                        (col < im->width ? ", column " + std::to_string(col)
+                                         : std::string(", in the row padding"));
+              } else {
+                where = "in the packet header or image fields";
+              }
+            }
             return fail("process modified its input '" + std::string(ports[i]->name) + "' (a " +
-                        describe(p.get()) + "): " + std::to_string(changed) + " of " +
-                        std::to_string(b.size()) + " bytes changed, the first at byte " +
-                        std::to_string(first) +
-                        " of the packet; inputs are read-only (copy, or allocate an output)");
+                        describe(p.get()) + "): " + std::to_string(changed) + " bytes changed, " +
+                        where + "; inputs are read-only (copy, or allocate an output)");
           }
         }
       ++checked;

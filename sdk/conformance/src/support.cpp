@@ -52,7 +52,7 @@ std::unique_ptr<host::NodeInstance> make_instance(Context& ctx,
                                                   const host::ParamValues* params,
                                                   bool set_breadcrumb) {
   auto info = ctx.node_info();
-  if (!info) throw CheckSkip("the host refuses the library: " + ctx.host_error());
+  if (!info) throw CheckSkip("the host does not load the library (see library.loads)");
   host::ParamValues pv = params ? *params : default_params(*info->descriptor);
   auto missing = pv.missing_required();
   if (!missing.empty())
