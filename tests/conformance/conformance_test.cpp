@@ -78,6 +78,41 @@ TEST_CASE("the known-good plugin passes every check") {
   CHECK(contains(result(r, "threading.concurrent_instances").message, "identical"));
 }
 
+TEST_CASE("the known-good source passes every check, skipping those about inputs") {
+  const auto& r = validate("conformance_good_source");
+  REQUIRE(r.size() == conf::checks().size());
+  for (const auto& x : r) {
+    INFO(x.check << ": " << conf::outcome_name(x.outcome) << ": " << x.message);
+    const bool about_inputs = x.check == "dataflow.inputs_unmodified" || x.check == "dataflow.odd_sizes" ||
+                              x.check == "dataflow.bad_input" || x.check == "lifecycle.destroy_after_error";
+    if (about_inputs) {
+      CHECK(x.outcome == conf::Outcome::skipped);
+      CHECK(contains(x.message, "no inputs"));
+    } else if (x.check == "dataflow.steady_state_allocation" && x.outcome == conf::Outcome::skipped) {
+      CHECK(contains(x.message, "not counted"));
+    } else {
+      CHECK(x.outcome == conf::Outcome::passed);
+    }
+  }
+  CHECK_FALSE(conf::has_failures(r));
+}
+
+TEST_CASE("NaN in a GRAY32F output fails dataflow.outputs_well_formed with its position") {
+  const auto& r = validate("broken_nan_source");
+  const auto& x = result(r, "dataflow.outputs_well_formed");
+  CHECK_OUTCOME(x, conf::Outcome::failed);
+  CHECK(contains(x.message, "output 'map'"));
+  CHECK(contains(x.message, "NaN at element 3 of row 2"));
+}
+
+TEST_CASE("a node flagged deterministic that is not fails determinism") {
+  const auto& r = validate("broken_nondeterministic");
+  const auto& x = result(r, "determinism");
+  CHECK_OUTCOME(x, conf::Outcome::failed);
+  CHECK(contains(x.message, "output 'map': outputs differ"));
+  CHECK_OUTCOME(result(r, "dataflow.outputs_well_formed"), conf::Outcome::passed);
+}
+
 TEST_CASE("a segfault in process is reported as crashed with the signal") {
   const auto& r = validate("broken_crash_process");
   const auto& x = result(r, "dataflow.outputs_well_formed");
