@@ -8,3 +8,9 @@ foreach(dir ${_plugin_dirs})
     add_subdirectory(${dir})
   endif()
 endforeach()
+
+# Installed plugins land where the installed host looks for them.
+get_property(_first_party GLOBAL PROPERTY SACCADE_FIRST_PARTY_PLUGINS)
+if(_first_party)
+  install(TARGETS ${_first_party} LIBRARY DESTINATION ${SACCADE_INSTALL_PLUGIN_DIR})
+endif()

@@ -308,7 +308,7 @@ PacketRef PacketFactory::text(uint64_t pool, uint32_t capacity) {
   check_bytes(uint64_t(capacity) + 1, "text");
   PacketBlock* b = impl_->acquire(pool, size_t(capacity) + 1);
   b->data[0] = 0;
-  b->text = saccade_text_t{sizeof(saccade_text_t), 0, capacity + 1, reinterpret_cast<char*>(b->data)};
+  b->text = saccade_text_t{sizeof(saccade_text_t), 0, capacity, reinterpret_cast<char*>(b->data)};
   b->packet.type = SACCADE_TYPE_TEXT;
   b->packet.payload = &b->text;
   return PacketRef::adopt(&b->packet);

@@ -364,7 +364,7 @@ std::vector<uint8_t> content_bytes(const saccade_packet_t* p, bool with_padding)
     if (v->names) put_bytes(out, v->names, size_t(v->count) * SACCADE_NAME_SIZE);
   } else if (auto* t = ref.text()) {
     put(out, t->length);
-    put_bytes(out, t->data, with_padding ? t->capacity : t->length);
+    put_bytes(out, t->data, with_padding ? size_t(t->capacity) + 1 : t->length);
   } else if (auto* b = ref.blob()) {
     put(out, b->size);
     put_bytes(out, b->data, b->size);
@@ -498,7 +498,7 @@ std::string check_output(const saccade_port_desc_t& port, const saccade_packet_t
           return where + "vector name " + std::to_string(i) + " is not NUL-terminated";
   } else if (auto* t = ref.text()) {
     if (!t->data) return where + "NULL text data";
-    if (t->length >= t->capacity)
+    if (t->length > t->capacity)
       return where + "text length " + std::to_string(t->length) + " does not fit capacity " +
              std::to_string(t->capacity);
     if (t->data[t->length] != '\0') return where + "text is not NUL-terminated at data[length]";

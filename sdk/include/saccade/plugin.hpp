@@ -34,7 +34,7 @@
 //         for (uint32_t x = 0; x < in.width(); ++x) out.row(y)[x] = 255 - in.row(y)[x];
 //     }
 //   };
-//   SACCADE_PLUGIN("example", "1.0.0", Invert)
+//   SACCADE_PLUGIN("example", "1.0.0", Invert);
 #pragma once
 
 #include <saccade/saccade.h>

@@ -201,9 +201,9 @@ typedef struct saccade_vector {
 /* UTF-8 text: labels, spoken commands. */
 typedef struct saccade_text {
   uint32_t struct_size;
-  uint32_t length;  /* bytes, without the terminating NUL */
-  uint32_t capacity; /* bytes allocated for data, including room for the NUL */
-  char *data;       /* always NUL-terminated at data[length] */
+  uint32_t length;   /* bytes, without the terminating NUL; <= capacity */
+  uint32_t capacity; /* most bytes of text data can hold, not counting the NUL after them */
+  char *data;        /* capacity + 1 bytes; always NUL-terminated at data[length] */
 } saccade_text_t;
 
 /* Opaque bytes for third-party type ids. */
