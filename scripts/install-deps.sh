@@ -12,6 +12,8 @@ packages=(
   libopencv-dev libsndfile1-dev
   # tests and benchmarks
   doctest-dev libbenchmark-dev python3
+  # the GStreamer side of the dispatch benchmark (fakesrc, identity, fakesink are core elements)
+  gstreamer1.0-tools
   # test oracles (cv2 and numpy for /usr/bin/python3)
   python3-opencv python3-numpy
 )

@@ -2,7 +2,7 @@
 if(NOT BUILD_TESTING)
   return()
 endif()
-foreach(dir abi plugins conformance cli_node)
+foreach(dir abi plugins plugins_graph conformance cli_node graph bench config)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()
