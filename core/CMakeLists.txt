@@ -6,7 +6,7 @@ add_library(Saccade::core ALIAS saccade_core)
 target_include_directories(saccade_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(saccade_core
   PUBLIC Saccade::sdk Threads::Threads ${CMAKE_DL_LIBS}
-  PRIVATE opencv_core opencv_imgproc opencv_imgcodecs PkgConfig::SNDFILE nlohmann_json::nlohmann_json)
+  PRIVATE opencv_core opencv_imgproc opencv_imgcodecs PkgConfig::SNDFILE nlohmann_json::nlohmann_json yaml-cpp)
 target_compile_definitions(saccade_core PRIVATE
   SACCADE_VERSION="${PROJECT_VERSION}"
   SACCADE_BUILD_DIR="${CMAKE_BINARY_DIR}"

@@ -185,7 +185,7 @@ int ParamValues::index_of(const std::string& name) const {
 
 std::string ParamValues::unknown_param(const std::string& name) const {
   std::string message = "unknown param '" + name + "'";
-  if (slots_.empty()) return message + "; " + (d_->id ? d_->id : "this node") + " has no params";
+  if (slots_.empty()) return message + "; " + (d_ && d_->id ? d_->id : "this node") + " has no params";
   std::string best;
   size_t best_distance = std::max<size_t>(2, name.size() / 3) + 1;
   std::string known;

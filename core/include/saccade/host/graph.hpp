@@ -2,6 +2,8 @@
 // their sync policy. Produced by the config loader (config.hpp) or built in code; consumed by the
 // Runner (runner.hpp). Every element remembers where in the config file it came from, so any
 // later problem can still be reported as file:line:column.
+// Members are only ever added (to_where, plugin_where, trigger_where, trigger_of); none has been
+// renamed or removed.
 #pragma once
 
 #include <saccade/host/library.hpp>
@@ -58,7 +60,8 @@ struct EdgeSpec {
   int delay = 0;  // 1 = feedback edge: the consumer sees the packet on its next trigger
   // Live mode: most packets held on this edge before the oldest is dropped.
   uint32_t queue = 4;
-  SourceLocation where;
+  SourceLocation where;     // the producer reference ("node.port" text or its `from:`)
+  SourceLocation to_where;  // the consumer's input port name (line 0 = same as `where`)
 };
 
 struct NodeSpec {
@@ -67,7 +70,9 @@ struct NodeSpec {
   std::shared_ptr<const NodeInfo> info;
   ParamValues params;  // checked, defaults filled, paths resolved
   std::string trigger;  // input port that fires the node; "" = first required input
-  SourceLocation where;
+  SourceLocation where;          // the node's name
+  SourceLocation plugin_where;   // its `plugin:` value (line 0 = same as `where`)
+  SourceLocation trigger_where;  // its `trigger:` value (line 0 = same as `where`)
 };
 
 struct GraphSpec {
@@ -88,5 +93,9 @@ struct GraphSpec {
 // connected, each input has at most one edge, triggers are valid inputs, and every cycle passes
 // through an edge with delay >= 1. Returns every problem found.
 std::vector<Diagnostic> check_graph(const GraphSpec& graph);
+
+// The input port that fires `node`: its `trigger` if set, else its first required input, else
+// its first connected input (declaration order); "" for a node without inputs.
+std::string trigger_of(const GraphSpec& graph, const NodeSpec& node);
 
 }  // namespace saccade::host

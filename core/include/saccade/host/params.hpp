@@ -16,6 +16,8 @@ namespace saccade::host {
 class ParamValues {
  public:
   explicit ParamValues(const saccade_node_descriptor_t& d);  // defaults filled in
+  // No descriptor and no params (a placeholder, e.g. in a NodeSpec not yet bound to a plugin).
+  ParamValues() = default;
   ParamValues(const ParamValues& o);
   ParamValues& operator=(const ParamValues& o);
 
@@ -64,7 +66,7 @@ class ParamValues {
   int index_of(const std::string& name) const;
   // "unknown param 'x' (did you mean 'y'?)" or the list of known params.
   std::string unknown_param(const std::string& name) const;
-  const saccade_node_descriptor_t* d_;
+  const saccade_node_descriptor_t* d_ = nullptr;
   std::vector<Slot> slots_;
 };
 
