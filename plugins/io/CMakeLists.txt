@@ -1,0 +1,32 @@
+# saccade_io: file sources and sinks, and the overlay renderer (OpenCV, libsndfile, nlohmann-json).
+# saccade_io_pcl: the PCD source and writer, alone in their own library so that PCL's headers,
+# link and VTK dependency stay out of everything else.
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
+
+set(SACCADE_IO_NODES video_source image_sequence_source wav_source image_writer video_writer
+  jsonl_writer overlay)
+set(_io_sources plugin.cpp)
+foreach(node ${SACCADE_IO_NODES})
+  list(APPEND _io_sources ${node}.cpp)
+endforeach()
+saccade_add_plugin(NAME saccade_io SOURCES ${_io_sources}
+  LIBRARIES opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio PkgConfig::SNDFILE
+    nlohmann_json::nlohmann_json)
+set_property(GLOBAL APPEND PROPERTY SACCADE_FIRST_PARTY_PLUGINS saccade_io)
+
+if(BUILD_TESTING)
+  set(_io_tests "")
+  foreach(node ${SACCADE_IO_NODES})
+    if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${node}_test.cpp)
+      list(APPEND _io_tests ${node}_test.cpp)
+    endif()
+  endforeach()
+  add_executable(saccade_io_tests ${CMAKE_SOURCE_DIR}/tests/doctest_main.cpp ${_io_tests})
+  target_link_libraries(saccade_io_tests PRIVATE saccade_core doctest::doctest opencv_core
+    opencv_imgproc opencv_imgcodecs opencv_videoio PkgConfig::SNDFILE nlohmann_json::nlohmann_json)
+  add_dependencies(saccade_io_tests saccade_io)
+  target_compile_definitions(saccade_io_tests PRIVATE
+    SACCADE_IO_PLUGIN="$<TARGET_FILE:saccade_io>"
+    SACCADE_IO_TEST_DIR="${CMAKE_CURRENT_BINARY_DIR}/test-files")
+  add_test(NAME io COMMAND saccade_io_tests)
+endif()
