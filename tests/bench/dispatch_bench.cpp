@@ -6,6 +6,13 @@
 #include <saccade/host/library.hpp>
 #include <saccade/host/params.hpp>
 #include <saccade/host/runtime.hpp>
+// The graph runner; without it only the NodeInstance lower bound is measured.
+#if __has_include(<saccade/host/runner.hpp>)
+#include <saccade/host/runner.hpp>
+#define SACCADE_BENCH_HAVE_RUNNER 1
+#else
+#define SACCADE_BENCH_HAVE_RUNNER 0
+#endif
 
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -40,6 +47,7 @@ struct Options {
   uint64_t frames = 0;       // 0 = calibrate to ~target_seconds
   uint64_t gst_buffers = 0;  // 0 = calibrate to ~target_seconds
   int repetitions = 5;
+  uint32_t threads = 1;  // runner worker threads
   double target_seconds = 1.0;
   std::string plugin = SACCADE_BENCH_PLUGIN;
   std::string gst_launch = "gst-launch-1.0";
@@ -188,6 +196,60 @@ class InstanceChain {
   std::shared_ptr<host::PacketFactory> packets_;
 };
 
+#if SACCADE_BENCH_HAVE_RUNNER
+// ---------------------------------------------------------------------------------------------
+// Saccade: the same graph (source -> 10 pass-through -> sink) run by the Runner in replay mode.
+// ---------------------------------------------------------------------------------------------
+
+class RunnerChain {
+ public:
+  RunnerChain(const std::string& plugin_path, uint32_t threads) : threads_(threads) {
+    registry_.add_library(plugin_path);
+  }
+
+  // One run of `frames` frames through `nodes` pass-through nodes; the Runner (and so every
+  // instance) is built before the clock starts.
+  Cost run(uint64_t frames, int nodes) {
+    host::GraphSpec graph;
+    graph.name = "dispatch";
+    graph.mode = host::Mode::replay;
+    graph.threads = threads_;
+    host::add_node(graph, registry_, "source", "saccade.bench.frames",
+                   {{"frames", std::to_string(frames)},
+                    {"fill", "false"},
+                    {"width", std::to_string(kWidth)},
+                    {"height", std::to_string(kHeight)}});
+    std::string previous = "source.image";
+    for (int k = 0; k < nodes; ++k) {
+      const std::string name = "pass" + std::to_string(k + 1);
+      host::add_node(graph, registry_, name, "saccade.bench.passthrough");
+      host::add_edge(graph, previous, name + ".in");
+      previous = name + ".out";
+    }
+    host::add_node(graph, registry_, "sink", "saccade.bench.discard");
+    host::add_edge(graph, previous, "sink.in");
+
+    host::RunOptions options;
+    options.threads = threads_;
+    options.mode = host::Mode::replay;
+    host::Runner runner(std::move(graph), options);
+    const double wall0 = now_wall_ns(), cpu0 = process_cpu_ns();
+    runner.run();
+    const Cost c{now_wall_ns() - wall0, process_cpu_ns() - cpu0};
+    const host::RunProfile profile = runner.profile();
+    for (const auto& n : profile.nodes)
+      if (n.name == "sink" && n.calls != frames)
+        throw std::runtime_error("runner: the sink received " + std::to_string(n.calls) +
+                                 " frames, expected " + std::to_string(frames));
+    return c;
+  }
+
+ private:
+  host::Registry registry_;
+  uint32_t threads_;
+};
+#endif
+
 // ---------------------------------------------------------------------------------------------
 // GStreamer: gst-launch-1.0 with and without 10 identity elements.
 // ---------------------------------------------------------------------------------------------
@@ -243,6 +305,19 @@ Cost run_gst(const std::string& gst, uint64_t buffers, int identities) {
   return Cost{wall, rusage_ns(usage)};
 }
 
+// Cost of one steady_clock read: a profiler timing each call pays it twice per call, and on a
+// virtual machine's clock source (kvm-clock, hpet) it can exceed the dispatch cost itself.
+double clock_read_ns() {
+  constexpr int kReads = 1'000'000;
+  int64_t sink = 0;
+  const double t0 = now_wall_ns();
+  for (int i = 0; i < kReads; ++i)
+    sink += std::chrono::steady_clock::now().time_since_epoch().count() & 1;
+  const double t = (now_wall_ns() - t0) / kReads;
+  asm volatile("" : : "r"(sink));  // so the reads are not optimized away
+  return t;
+}
+
 // ---------------------------------------------------------------------------------------------
 
 void print_row(const char* what, const Figure& f, const char* unit) {
@@ -269,15 +344,17 @@ Options parse(int argc, char** argv) {
     if (a == "--frames") o.frames = parse_count(a, value());
     else if (a == "--gst-buffers") o.gst_buffers = parse_count(a, value());
     else if (a == "--repetitions") o.repetitions = int(std::min<uint64_t>(parse_count(a, value()), 1000));
+    else if (a == "--threads") o.threads = uint32_t(std::min<uint64_t>(parse_count(a, value()), 256));
     else if (a == "--plugin") o.plugin = value();
     else if (a == "--gst-launch") o.gst_launch = value();
     else if (a == "--help" || a == "-h") {
       std::printf(
           "usage: saccade_bench_dispatch [--frames N] [--gst-buffers N] [--repetitions R]\n"
-          "                              [--plugin LIB] [--gst-launch PATH]\n"
+          "                              [--threads N] [--plugin LIB] [--gst-launch PATH]\n"
           "  --frames N        frames per saccade run (default: calibrated to ~1 s)\n"
           "  --gst-buffers N   buffers per gst-launch-1.0 run (default: calibrated to ~1 s)\n"
           "  --repetitions R   repetitions; medians are reported (default 5)\n"
+          "  --threads N       runner worker threads (default 1)\n"
           "  --plugin LIB      the benchmark nodes library (default: the one built with this)\n"
           "  --gst-launch PATH gst-launch-1.0 to use (default: from PATH)\n");
       std::exit(0);
@@ -308,8 +385,25 @@ int main(int argc, char** argv) {
         o.repetitions, frames, [&] { return instances.run(frames, kChainLength); },
         [&] { return instances.run(frames, 0); });
     print_row("NodeInstance chain (no scheduler)", direct, "per node per frame");
+#if SACCADE_BENCH_HAVE_RUNNER
+    RunnerChain runner(o.plugin, o.threads);
+    const uint64_t runner_frames =
+        o.frames ? o.frames
+                 : calibrate(10000, o.target_seconds, 1000, 50'000'000,
+                             [&](uint64_t n) { return runner.run(n, kChainLength); });
+    const Figure scheduled = difference(
+        o.repetitions, runner_frames, [&] { return runner.run(runner_frames, kChainLength); },
+        [&] { return runner.run(runner_frames, 0); });
+    const std::string runner_what =
+        "Runner, replay, " + std::to_string(o.threads) + " thread" + (o.threads > 1 ? "s" : "");
+    print_row(runner_what.c_str(), scheduled, "per node per frame");
+    const Figure& ours = scheduled;
+    const std::string ours_what = runner_what;
+#else
+    std::printf("  %-34s %s\n", "Runner", "not built (no saccade/host/runner.hpp)");
     const Figure& ours = direct;
-    const char* ours_what = "NodeInstance chain";
+    const std::string ours_what = "NodeInstance chain, no runner";
+#endif
 
     // GStreamer.
     std::optional<Figure> gst;
@@ -325,10 +419,13 @@ int main(int argc, char** argv) {
       print_row("gst-launch-1.0 identity", *gst, "per element per buffer");
     }
 
+    std::printf("  %-34s %10s %14s %14.1f   %s\n", "steady_clock::now()", "", "",
+                clock_read_ns(), "per read (for reference)");
+
     std::printf("\n");
     const double x = median(ours.cpu_ns);
     std::printf("saccade dispatch: %.1f ns/node/frame (median of %d, CPU time, %s)\n", x,
-                o.repetitions, ours_what);
+                o.repetitions, ours_what.c_str());
     if (gst) {
       const double y = median(gst->cpu_ns);
       std::printf("gstreamer identity: %.1f ns/element/buffer (median of %d, CPU time)\n", y,
