@@ -1,6 +1,8 @@
-# Examples. In tree only the pure-C plugin is built; the out-of-tree C++ plugin is built the way a
-# third party would build it — against an installed SDK — by the sdk.out_of_tree test.
+# Examples. In tree the pure-C plugin and the embedded host are built; the out-of-tree C++
+# plugin is built the way a third party would build it — against an installed SDK — by the
+# sdk.out_of_tree test.
 add_subdirectory(c_plugin)
+add_subdirectory(embed_host)
 
 if(BUILD_TESTING)
   # The out-of-tree build must use the same instrumentation as the tree (under the debug preset:

@@ -31,6 +31,8 @@ int main(int argc, char** argv) {
   saccade::cli::add_inspect_verb(app);
   saccade::cli::add_validate_verb(app);
   saccade::cli::add_node_verb(app);
+  saccade::cli::add_run_verb(app);
+  saccade::cli::add_bench_verb(app);
 
   // An unknown verb would otherwise be reported as "a subcommand is required".
   if (argc > 1 && argv[1][0] != '-') {

@@ -12,5 +12,7 @@ void add_plugins_verb(CLI::App& app);
 void add_inspect_verb(CLI::App& app);
 void add_validate_verb(CLI::App& app);
 void add_node_verb(CLI::App& app);
+void add_run_verb(CLI::App& app);
+void add_bench_verb(CLI::App& app);
 
 }  // namespace saccade::cli

@@ -597,6 +597,13 @@ void NodeInstance::reset() { SACCADE_LIFECYCLE_CALL(reset, started_); }
 
 NodeInstance::Result NodeInstance::process(const std::vector<std::vector<PacketRef>>& inputs,
                                            int64_t timestamp_ns) {
+  Result result;
+  result.status = process_into(inputs, timestamp_ns, result.outputs);
+  return result;
+}
+
+saccade_status_t NodeInstance::process_into(const std::vector<std::vector<PacketRef>>& inputs,
+                                            int64_t timestamp_ns, std::vector<PacketRef>& outputs) {
   auto& s = *state_;
   if (inputs.size() > s.inputs.size())
     throw NodeError(SACCADE_ERROR_INVALID_ARGUMENT,
@@ -629,20 +636,21 @@ NodeInstance::Result NodeInstance::process(const std::vector<std::vector<PacketR
   s.error_set = false;
   const saccade_status_t status = node_->process(node_, &args);
 
-  Result result;
-  result.status = status;
-  result.outputs.reserve(s.c_outputs.size());
-  for (saccade_packet_t* p : s.c_outputs) result.outputs.push_back(PacketRef::adopt(p));
-  if (status < 0) throw_status(s.options.name, "process", status, s.error_set, s.last_error);
-  for (size_t i = 0; i < result.outputs.size(); ++i) {
-    const PacketRef& p = result.outputs[i];
+  outputs.resize(s.c_outputs.size());
+  for (size_t i = 0; i < s.c_outputs.size(); ++i) outputs[i] = PacketRef::adopt(s.c_outputs[i]);
+  if (status < 0) {
+    for (PacketRef& p : outputs) p = PacketRef();  // the host releases what an error left
+    throw_status(s.options.name, "process", status, s.error_set, s.last_error);
+  }
+  for (size_t i = 0; i < outputs.size(); ++i) {
+    const PacketRef& p = outputs[i];
     if (!p) continue;
     if (!p->type || std::strcmp(p->type, s.outputs[i]->type) != 0)
       throw NodeError(SACCADE_ERROR_INTERNAL,
                       s.options.name + ": output '" + s.outputs[i]->name + "' carries a packet of type " +
                           (p->type ? p->type : "(null)") + ", the port declares " + s.outputs[i]->type);
   }
-  return result;
+  return status;
 }
 
 const saccade_node_descriptor_t& NodeInstance::descriptor() const { return *state_->info->descriptor; }

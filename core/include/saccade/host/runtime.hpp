@@ -150,6 +150,10 @@ class NodeInstance {
   // Informational statuses are returned; errors throw NodeError. Outputs are checked against
   // the declared port type (a mismatch throws NodeError).
   Result process(const std::vector<std::vector<PacketRef>>& inputs, int64_t timestamp_ns);
+  // Same, filling `outputs` (resized to the output count) instead of a new vector: with the
+  // caller reusing it, a call allocates nothing in steady state. Returns the status.
+  saccade_status_t process_into(const std::vector<std::vector<PacketRef>>& inputs,
+                                int64_t timestamp_ns, std::vector<PacketRef>& outputs);
 
   const saccade_node_descriptor_t& descriptor() const;
   const std::string& name() const;
