@@ -16,6 +16,8 @@ packages=(
   gstreamer1.0-tools
   # test oracles (cv2 and numpy for /usr/bin/python3)
   python3-opencv python3-numpy
+  # PCD source and writer (plugins/io, saccade_io_pcl)
+  libpcl-dev
 )
 
 missing=()

@@ -30,3 +30,30 @@ if(BUILD_TESTING)
     SACCADE_IO_TEST_DIR="${CMAKE_CURRENT_BINARY_DIR}/test-files")
   add_test(NAME io COMMAND saccade_io_tests)
 endif()
+
+# PCL's CMake config pulls in VTK, whose VTK::mpi target needs MPI::MPI_C: find MPI first.
+# Only the components the PCD nodes use.
+find_package(MPI COMPONENTS C)
+find_package(PCL 1.10 QUIET COMPONENTS common io)
+if(PCL_FOUND)
+  saccade_add_plugin(NAME saccade_io_pcl SOURCES pcl_plugin.cpp pcd_source.cpp pcd_writer.cpp
+    LIBRARIES ${PCL_LIBRARIES})
+  target_include_directories(saccade_io_pcl SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+  target_compile_definitions(saccade_io_pcl PRIVATE ${PCL_DEFINITIONS})
+  set_property(GLOBAL APPEND PROPERTY SACCADE_FIRST_PARTY_PLUGINS saccade_io_pcl)
+  if(BUILD_TESTING)
+    add_executable(saccade_io_pcl_tests ${CMAKE_SOURCE_DIR}/tests/doctest_main.cpp
+      pcd_source_test.cpp pcd_writer_test.cpp)
+    target_link_libraries(saccade_io_pcl_tests PRIVATE saccade_core doctest::doctest opencv_core
+      ${PCL_LIBRARIES})
+    target_include_directories(saccade_io_pcl_tests SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+    add_dependencies(saccade_io_pcl_tests saccade_io_pcl)
+    target_compile_definitions(saccade_io_pcl_tests PRIVATE
+      SACCADE_IO_PLUGIN="$<TARGET_FILE:saccade_io_pcl>"
+      SACCADE_IO_TEST_DIR="${CMAKE_CURRENT_BINARY_DIR}/test-files-pcl")
+    add_test(NAME io_pcl COMMAND saccade_io_pcl_tests)
+  endif()
+else()
+  message(STATUS "PCL (common, io) not found: the PCD nodes (saccade_io_pcl) are not built; "
+    "install libpcl-dev (scripts/install-deps.sh)")
+endif()
