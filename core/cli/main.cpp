@@ -31,6 +31,8 @@ int main(int argc, char** argv) {
   saccade::cli::add_inspect_verb(app);
   saccade::cli::add_validate_verb(app);
   saccade::cli::add_node_verb(app);
+  saccade::cli::add_check_verb(app);
+  saccade::cli::add_graph_verb(app);
   saccade::cli::add_run_verb(app);
   saccade::cli::add_bench_verb(app);
 

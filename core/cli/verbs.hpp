@@ -12,6 +12,8 @@ void add_plugins_verb(CLI::App& app);
 void add_inspect_verb(CLI::App& app);
 void add_validate_verb(CLI::App& app);
 void add_node_verb(CLI::App& app);
+void add_check_verb(CLI::App& app);
+void add_graph_verb(CLI::App& app);
 void add_run_verb(CLI::App& app);
 void add_bench_verb(CLI::App& app);
 

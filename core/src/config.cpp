@@ -309,9 +309,15 @@ class Loader {
         n.info = registry_->find(n.plugin);
         if (!n.info) {
           const auto close = registry_->suggest(n.plugin);
-          error(e.value, "node '" + n.name + "': unknown plugin '" + n.plugin + "'" +
-                             (close.empty() ? "; see 'saccade plugins' for the known ones"
-                                            : " (did you mean '" + close.front() + "'?)"));
+          std::string message = "node '" + n.name + "': unknown plugin '" + n.plugin + "'" +
+                                (close.empty() ? "; see 'saccade plugins' for the known ones"
+                                               : " (did you mean '" + close.front() + "'?)");
+          // A library refused by the loader (another ABI, a bad descriptor) looks like an
+          // unknown plugin from here.
+          if (const size_t refused = registry_->problems().size(); refused > 0)
+            message += "; " + std::to_string(refused) + " problem" + (refused == 1 ? "" : "s") +
+                       " loading plugin libraries (see 'saccade plugins')";
+          error(e.value, message);
         } else {
           n.params = ParamValues(*n.info->descriptor);
         }

@@ -166,6 +166,54 @@ TEST_CASE("config: a correct config loads with its values") {
   CHECK(trigger_of(g, *g.node("sound")) == "frame");   // given
   CHECK(trigger_of(g, *blend) == "image");            // the first required input
   CHECK(trigger_of(g, *g.node("camera")).empty());    // a source
+  CHECK(trigger_of(g, *g.node("ptu")).empty());       // stepped: its only input is delayed
+  CHECK(trigger_of(g, *g.node("record")) == "image");
+}
+
+TEST_CASE("config: triggers follow the runner's rules") {
+  const std::string head = R"(saccade: 1
+nodes:
+  camera: {plugin: test.config.camera}
+  ctl: {plugin: test.config.controller, inputs: {map: blend.map}}
+)";
+  SUBCASE("a delayed edge cannot be the trigger") {
+    const auto p = problems_of(head + R"(  blend:
+    plugin: test.config.blend
+    params: {model: m.bin}
+    trigger: bias
+    inputs: {image: camera.color, bias: {from: blend.map, delay: 1}}
+)",
+                               with_registry());
+    REQUIRE(p.size() == 1);
+    CHECK(p[0].message ==
+          "node 'blend': trigger input 'bias' comes through a delay edge, which cannot fire a node");
+    CHECK(p[0].where.line == 8);
+    CHECK(p[0].where.column == 14);
+  }
+  SUBCASE("a node fed only through delays is stepped, so its inputs must be optional") {
+    const auto p = problems_of(head + R"(  blend:
+    plugin: test.config.blend
+    params: {model: m.bin}
+    inputs: {image: {from: ptu.view, delay: 1}}
+  ptu: {plugin: test.config.ptu, inputs: {command: ctl.command}}
+)",
+                               with_registry());
+    REQUIRE(p.size() == 1);
+    CHECK(p[0].message.find("node 'blend' (test.config.blend) is stepped like a source") == 0);
+    CHECK(p[0].message.find("its input 'image' would have to be optional") != std::string::npos);
+  }
+  SUBCASE("a filter with no connected input cannot fire") {
+    const auto p = problems_of(head + R"(  blend:
+    plugin: test.config.blend
+    params: {model: m.bin}
+    inputs: {image: camera.color}
+  ptu: {plugin: test.config.ptu}
+)",
+                               with_registry());
+    REQUIRE(p.size() == 1);
+    CHECK(p[0].message ==
+          "node 'ptu' (test.config.ptu) has no connected input without a delay to fire it");
+  }
 }
 
 TEST_CASE("config: a cycle is refused without a delay and accepted with one") {

@@ -109,16 +109,34 @@ std::string unknown_port(const NodeSpec& n, const std::string& port, int32_t wan
   return message + "; " + kind + "s are: " + name_list(names);
 }
 
+// Stepped like a source: a node of kind source, or one whose every connected input comes
+// through a delayed edge (a device steered by feedback). Such a node has no trigger.
+bool stepped(const GraphSpec& graph, const NodeSpec& node) {
+  if (node.info && node.info->descriptor && node.info->descriptor->kind == SACCADE_KIND_SOURCE)
+    return true;
+  bool delayed = false, undelayed = false;
+  for (const auto& e : graph.edges)
+    if (e.to_node == node.name) (e.delay == 0 ? undelayed : delayed) = true;
+  return delayed && !undelayed;
+}
+
+const EdgeSpec* edge_into(const GraphSpec& graph, const std::string& node, const std::string& port) {
+  for (const auto& e : graph.edges)
+    if (e.to_node == node && e.to_port == port) return &e;
+  return nullptr;
+}
+
 }  // namespace
 
 std::string trigger_of(const GraphSpec& graph, const NodeSpec& node) {
+  if (stepped(graph, node)) return "";
   if (!node.trigger.empty()) return node.trigger;
   const auto inputs = ports(node, SACCADE_PORT_INPUT);
-  for (const auto* p : inputs)
-    if (!(p->flags & SACCADE_PORT_OPTIONAL)) return p->name;
-  for (const auto* p : inputs)
-    for (const auto& e : graph.edges)
-      if (e.to_node == node.name && e.to_port == p->name) return p->name;
+  for (int pass = 0; pass < 2; ++pass)
+    for (const auto* p : inputs) {
+      const EdgeSpec* e = edge_into(graph, node.name, p->name);
+      if (e && e->delay == 0 && (pass == 1 || !(p->flags & SACCADE_PORT_OPTIONAL))) return p->name;
+    }
   return "";
 }
 
@@ -228,21 +246,45 @@ std::vector<Diagnostic> check_graph_impl(const GraphSpec& graph, bool report_unb
     if (e.queue < 1) report(e.where, "queue must be at least 1");
   }
 
-  // Per node: required inputs connected, trigger a connected input.
+  // Per node: required inputs connected, a trigger that can fire it (the runner's rules, see
+  // docs/scheduling.md).
   for (const auto& n : graph.nodes) {
     if (by_name.at(n.name) != &n || !bound(&n)) continue;
+    bool missing_required = false;
     for (const auto* p : ports(n, SACCADE_PORT_INPUT)) {
       if ((p->flags & SACCADE_PORT_OPTIONAL) || into.count({n.name, p->name})) continue;
+      missing_required = true;
       report(n.where, "node '" + n.name + "' (" + n.plugin + "): required input '" + p->name +
                           "' (" + (p->type ? p->type : "") + ") is not connected");
     }
+    const SourceLocation& trigger_loc = or_else(n.trigger_where, n.where);
+    const std::string who = "node '" + n.name + "' (" + n.plugin + ")";
+    if (stepped(graph, n)) {
+      // The runner steps it like a source: nothing fires it, and its inputs may stay empty.
+      const bool source = n.info->descriptor->kind == SACCADE_KIND_SOURCE;
+      if (!n.trigger.empty() && !source)
+        report(trigger_loc, who + " is stepped like a source (its inputs all come through "
+                                  "delay edges), so it has no trigger");
+      else if (!n.trigger.empty())
+        report(trigger_loc, "trigger: " + unknown_port(n, n.trigger, SACCADE_PORT_INPUT));
+      for (const auto* p : ports(n, SACCADE_PORT_INPUT))
+        if (!(p->flags & SACCADE_PORT_OPTIONAL) && into.count({n.name, p->name}))
+          report(n.where, who + " is stepped like a source (its inputs all come through delay "
+                                "edges), so its input '" + std::string(p->name) +
+                                "' would have to be optional");
+      continue;
+    }
     if (!n.trigger.empty()) {
-      const SourceLocation& loc = or_else(n.trigger_where, n.where);
       if (!find_port(n, n.trigger, SACCADE_PORT_INPUT)) {
-        report(loc, "trigger: " + unknown_port(n, n.trigger, SACCADE_PORT_INPUT));
+        report(trigger_loc, "trigger: " + unknown_port(n, n.trigger, SACCADE_PORT_INPUT));
       } else if (!into.count({n.name, n.trigger})) {
-        report(loc, "node '" + n.name + "': trigger input '" + n.trigger + "' is not connected");
+        report(trigger_loc, "node '" + n.name + "': trigger input '" + n.trigger + "' is not connected");
+      } else if (into.at({n.name, n.trigger})->delay > 0) {
+        report(trigger_loc, "node '" + n.name + "': trigger input '" + n.trigger +
+                                "' comes through a delay edge, which cannot fire a node");
       }
+    } else if (trigger_of(graph, n).empty() && !missing_required) {
+      report(n.where, who + " has no connected input without a delay to fire it");
     }
   }
 

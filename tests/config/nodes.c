@@ -89,8 +89,8 @@ static const saccade_port_desc_t *const controller_ports[] = {&controller_map,
                                                               &controller_command};
 NODE(controller, "test.config.controller", SACCADE_KIND_FILTER, controller_ports, 2, NULL, 0);
 
-/* ---- test.config.ptu: command (vector) -> view (RGB8) ---- */
-PORT(ptu_command, "command", IN, SACCADE_TYPE_VECTOR, NULL, 0, 0);
+/* ---- test.config.ptu: optional command (vector) -> view (RGB8); steered by feedback ---- */
+PORT(ptu_command, "command", IN, SACCADE_TYPE_VECTOR, NULL, 0, OPT);
 PORT(ptu_view, "view", OUT, SACCADE_TYPE_IMAGE, rgb, 1, 0);
 static const saccade_port_desc_t *const ptu_ports[] = {&ptu_command, &ptu_view};
 NODE(ptu, "test.config.ptu", SACCADE_KIND_FILTER, ptu_ports, 2, NULL, 0);
