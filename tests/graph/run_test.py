@@ -215,14 +215,20 @@ nodes:
     params: {sleep_ms: 1}
     inputs: {in: pass.out}
 """)
+long_file = os.path.join(tmp, "long.jsonl")
 p = subprocess.Popen([SACCADE, "--plugin-path", PLUGIN_DIR, "run", os.path.join(tmp, "long.yaml")],
                      stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-time.sleep(1.0)
+# The sink creates its file in start(), after the handler is installed: wait for it, then let
+# frames flow for a moment.
+deadline = time.time() + 60
+while not os.path.exists(long_file) and time.time() < deadline and p.poll() is None:
+    time.sleep(0.05)
+time.sleep(0.5)
 p.send_signal(signal.SIGINT)
 out, err = p.communicate(timeout=60)
 check(p.returncode == 0, f"SIGINT: exit {p.returncode}: {err}")
 check("stopped by SIGINT" in out and table_row(out, "rec") is not None, f"SIGINT: summary: {out}")
-with open(os.path.join(tmp, "long.jsonl")) as f:
+with open(long_file) as f:
     text = f.read()
 check(text.endswith("\n") and len(text) > 0, "SIGINT: the file ends with a complete line")
 try:
