@@ -5,10 +5,12 @@
 // Ports (all optional inputs; ports are typed, so there is one per payload type):
 //   in `objects` (saccade.objects), in `vector` (saccade.vector), in `text` (saccade.text).
 // Every packet present on any input in a call is written, in port order (objects, vector,
-// text), oldest first. The runner fires a node on its trigger input, by default the first
-// connected one; when several inputs are connected, set `trigger:` in the config to the input
-// that should fire the node, or use one writer per stream (simplest: records then appear as they
-// arrive).
+// text), oldest first. The runner fires a node on its trigger input: here, all inputs being
+// optional, the first connected one unless the config sets `trigger:`. With several inputs
+// connected, set `trigger:` to the one that should set the pace, or use one writer per stream
+// so that each record is written as it arrives. A packet seen again on the same input (a
+// non-trigger input under the `latest` sync policy presents its newest packet on every firing)
+// is written once.
 // Params:
 //   path    path, required: the output file; its folder is created
 //   append  bool (default false): append to an existing file instead of truncating it at the
@@ -29,6 +31,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <array>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -66,20 +69,36 @@ class JsonlWriter : public Node {
   }
   ~JsonlWriter() { close(); }
 
-  void start() { open(); }
+  void start() {
+    open();
+    last_ = {};
+  }
   void stop() { close(); }
 
   void process(Context& ctx) {
     if (!file_) open();
-    for (const Packet& p : ctx.input("objects")) write(p, "objects", objects_json(p.objects()));
-    for (const Packet& p : ctx.input("vector")) write(p, "vector", vector_json(p.vector()));
+    for (const Packet& p : ctx.input("objects"))
+      if (is_new(0, p)) write(p, "objects", objects_json(p.objects()));
+    for (const Packet& p : ctx.input("vector"))
+      if (is_new(1, p)) write(p, "vector", vector_json(p.vector()));
     for (const Packet& p : ctx.input("text")) {
+      if (!is_new(2, p)) continue;
       const saccade_text_t& t = p.text();
       write(p, "text", json(std::string(t.data ? t.data : "", t.data ? t.length : 0)));
     }
   }
 
  private:
+  // False if `p` is the packet last written from input `port`.
+  bool is_new(size_t port, const Packet& p) {
+    const Seen seen{p.raw(), p.seq(), p.timestamp_ns()};
+    if (last_[port].packet == seen.packet && last_[port].seq == seen.seq &&
+        last_[port].timestamp_ns == seen.timestamp_ns)
+      return false;
+    last_[port] = seen;
+    return true;
+  }
+
   static json number(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
   static json objects_json(const saccade_objects_t& objects) {
@@ -157,6 +176,12 @@ class JsonlWriter : public Node {
   bool opened_before_ = false;
   std::FILE* file_ = nullptr;
   std::string line_;
+  struct Seen {
+    const saccade_packet_t* packet = nullptr;
+    uint64_t seq = 0;
+    int64_t timestamp_ns = 0;
+  };
+  std::array<Seen, 3> last_{};
 };
 
 }  // namespace

@@ -65,6 +65,8 @@ TEST_CASE("jsonl_writer: objects, vectors and text, one flushed line per packet"
   PacketRef text = h.packets->text(3, "look \"left\"\n");
   text->timestamp_ns = 2000;
   node->process({{}, {vec}, {text}}, 2000);
+  // The same text packet presented again (a non-trigger input under `latest`) is not repeated.
+  node->process({{}, {}, {text}}, 2100);
 
   // Each line is on disk before stop (flushed as written).
   auto lines = read_lines(file);
