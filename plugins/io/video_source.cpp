@@ -1,8 +1,9 @@
-// saccade.io.video_source — decodes a video file frame by frame with OpenCV's VideoCapture.
+// saccade.io.video_source — decodes a video file frame by frame with OpenCV's VideoCapture
+// (its FFmpeg backend: probing the others, GStreamer and camera backends, is slow and leaks).
 //
 // Ports: out `image` (BGR8, or GRAY8 with format = gray8).
 // Params:
-//   path      path, required: the video file (any container/codec OpenCV's backends read)
+//   path      path, required: the video file (any container/codec FFmpeg reads)
 //   fps       float >= 0 (default 0): frame rate for the timestamps; 0 = the file's own rate
 //             (CAP_PROP_FPS), or 30 if the file does not tell
 //   format    enum bgr8|gray8 (default bgr8)
@@ -108,7 +109,7 @@ class VideoSource : public Node {
  private:
   void open() {
     capture_.release();
-    if (!capture_.open(path_))
+    if (!capture_.open(path_, cv::CAP_FFMPEG))
       throw Error(SACCADE_ERROR_IO, "video_source: '" + path_ +
                                         "': cannot open it as a video (unknown container or "
                                         "codec, or not a video file)");

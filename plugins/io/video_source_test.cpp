@@ -24,7 +24,7 @@ void write_video(const fs::path& file, int count) {
 }
 
 std::vector<cv::Mat> decode_with_opencv(const fs::path& file) {
-  cv::VideoCapture c(file.string());
+  cv::VideoCapture c(file.string(), cv::CAP_FFMPEG);
   REQUIRE(c.isOpened());
   std::vector<cv::Mat> frames;
   cv::Mat f;
