@@ -141,7 +141,10 @@ TEST_CASE("live mode allocates only when a burst needs one more pooled buffer") 
   // (a block, its buffer, the pool's lists: at most 4 allocations each); nothing else allocates.
   const Counts c = allocations_in_steady_state(Mode::live, 2);
   CHECK(c.heap <= 4 * c.pool_growth);
-  CHECK(c.pool_growth <= 16);
+  // Bounded memory: the pools never hold more buffers than the graph can keep alive at once,
+  // its queues (4 + 4 + 4 + 16 + 4 = 32 packets) plus one output per port in flight (6), so no
+  // timing can make them grow past 38 buffers.
+  CHECK(c.pool_growth <= 38);
 }
 
 TEST_CASE("the allocation counter sees allocations (the test can fail)") {
