@@ -13,6 +13,15 @@
 #include <set>
 #include <system_error>
 
+// Under AddressSanitizer a library stays mapped after dlclose: otherwise memory that its
+// dependencies' static constructors allocated (OpenCV's video backends, for one) is reachable
+// only from unmapped globals and LeakSanitizer reports it as leaked by an "<unknown module>".
+#if defined(__SANITIZE_ADDRESS__)
+constexpr int kKeepMappedUnderSanitizers = RTLD_NODELETE;
+#else
+constexpr int kKeepMappedUnderSanitizers = 0;
+#endif
+
 namespace saccade::host {
 
 namespace fs = std::filesystem;
@@ -510,7 +519,7 @@ std::shared_ptr<Library> Library::open(const fs::path& path) {
   dlerror();
   // An absolute path: a bare "libfoo.so" would make dlopen search the system library path
   // instead of the current directory.
-  lib->handle_ = dlopen(fs::absolute(path).c_str(), RTLD_NOW | RTLD_LOCAL);
+  lib->handle_ = dlopen(fs::absolute(path).c_str(), RTLD_NOW | RTLD_LOCAL | kKeepMappedUnderSanitizers);
   if (lib->handle_ == nullptr) {
     const char* why = dlerror();
     throw LoadError(where + ": cannot be loaded: " + (why ? why : "unknown dlopen error"));
