@@ -67,8 +67,14 @@ struct RunnerNode {
   std::vector<PacketRef> outputs;
 
   // Measurements (written only by the thread running the node).
-  uint64_t calls = 0, skipped = 0, total_ns = 0;
+  uint64_t calls = 0, skipped = 0;
+  uint64_t timed_calls = 0, timed_ns = 0;  // the calls whose latency was measured
+  bool time_every_call = true;
   LatencyHistogram latency;
+  // Total time of all calls, estimated from the timed ones.
+  uint64_t total_ns() const {
+    return timed_calls ? uint64_t(double(timed_ns) * double(calls) / double(timed_calls)) : 0;
+  }
 
   // Replay.
   uint32_t waiting = 0;  // upstream nodes of this tick not yet evaluated
@@ -485,7 +491,11 @@ void Runner::Impl::deliver(RunnerNode& n) {
 }
 
 saccade_status_t Runner::Impl::call(RunnerNode& n, int64_t t) {
-  const int64_t begin = steady_ns();
+  // Reading the clock costs 30-70 ns on virtual machines, as much as dispatching a fast node.
+  // So a node whose calls average under 20 us is timed on one call in 16 after its first 64:
+  // the mean and p95 stay unbiased estimates and the dispatch cost drops below 100 ns.
+  const bool timed = n.time_every_call || (n.calls & 15) == 0;
+  const int64_t begin = timed ? steady_ns() : 0;
   saccade_status_t status;
   if (n.serial) {
     std::lock_guard lock(*n.serial);
@@ -493,10 +503,14 @@ saccade_status_t Runner::Impl::call(RunnerNode& n, int64_t t) {
   } else {
     status = n.instance->process_into(n.inputs, t, n.outputs);
   }
-  const uint64_t spent = uint64_t(std::max<int64_t>(0, steady_ns() - begin));
   ++n.calls;
-  n.total_ns += spent;
-  n.latency.add(spent);
+  if (timed) {
+    const uint64_t spent = uint64_t(std::max<int64_t>(0, steady_ns() - begin));
+    ++n.timed_calls;
+    n.timed_ns += spent;
+    n.latency.add(spent);
+    n.time_every_call = n.timed_calls < 64 || n.timed_ns > 20000 * n.timed_calls;
+  }
   return status;
 }
 
@@ -894,7 +908,8 @@ void Runner::run() {
   m.frames = 0;
   m.stopped = false;
   for (auto& n : m.nodes) {
-    n->calls = n->skipped = n->total_ns = 0;
+    n->calls = n->skipped = n->timed_calls = n->timed_ns = 0;
+    n->time_every_call = true;
     n->latency.clear();
     n->ended = n->has_next = false;
     n->scheduled = false;
@@ -950,17 +965,17 @@ RunProfile Runner::profile() const {
   r.wall_s = m.wall_s;
   r.stopped = m.stopped;
   uint64_t all_ns = 0;
-  for (const auto& n : m.nodes) all_ns += n->total_ns;
+  for (const auto& n : m.nodes) all_ns += n->total_ns();
   for (const auto& n : m.nodes) {
     NodeProfile p;
     p.name = n->spec->name;
     p.plugin = n->spec->plugin.empty() ? n->instance->descriptor().id : n->spec->plugin;
     p.calls = n->calls;
     p.skipped = n->skipped;
-    p.total_ns = n->total_ns;
-    p.mean_ns = n->calls ? double(n->total_ns) / double(n->calls) : 0;
+    p.total_ns = n->total_ns();
+    p.mean_ns = n->timed_calls ? double(n->timed_ns) / double(n->timed_calls) : 0;
     p.p95_ns = n->latency.percentile(0.95);
-    p.share = all_ns ? double(n->total_ns) / double(all_ns) : 0;
+    p.share = all_ns ? double(p.total_ns) / double(all_ns) : 0;
     for (const RunnerEdge* e : n->in_edges)
       if (e) p.drops += e->drops;
     r.nodes.push_back(std::move(p));

@@ -50,7 +50,7 @@ struct NodeProfile {
   double p95_ns = 0;      // 95th percentile, to about 5%
   double share = 0;       // this node's part of the time all nodes spent in process, 0..1
   uint64_t drops = 0;     // packets dropped on this node's input edges
-  uint64_t total_ns = 0;  // time spent in process
+  uint64_t total_ns = 0;  // time spent in process (fast nodes: estimated from sampled calls)
 };
 
 struct EdgeProfile {
