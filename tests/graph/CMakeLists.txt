@@ -17,3 +17,10 @@ if(TARGET test_graph AND NOT SACCADE_SANITIZE)
   add_dependencies(saccade_graph_alloc_test test_graph)
   add_test(NAME graph_alloc COMMAND saccade_graph_alloc_test)
 endif()
+
+# The example config under configs/examples, run as a user would, checked against OpenCV.
+if(TARGET saccade AND TARGET saccade_io AND TARGET saccade_image)
+  add_test(NAME example_config
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/example_config_test.py
+                   $<TARGET_FILE:saccade> ${CMAKE_SOURCE_DIR})
+endif()
