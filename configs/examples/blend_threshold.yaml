@@ -17,7 +17,7 @@ nodes:
   mask:
     plugin: saccade.image.threshold
     inputs: { image: reference.reference }
-    params: { mode: relative, fraction: 0.6, output: binary }
+    params: { mode: relative, fraction: 0.75, output: binary }
   writer:
     plugin: saccade.io.image_writer
     inputs: { image: mask.thresholded }

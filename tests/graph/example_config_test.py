@@ -2,7 +2,7 @@
 
 Usage: example_config_test.py SACCADE SOURCE_DIR
 The scene is replayed as a stream of identical frames, so every reference equals the scene's
-gray image and every mask is gray > 0.6 * max(gray), as 0/255.
+gray image and every mask is gray > 0.75 * max(gray), as 0/255.
 """
 import os
 import subprocess
@@ -27,7 +27,7 @@ with tempfile.TemporaryDirectory() as out:
 
     scene = cv2.imread(os.path.join(source, "configs", "data", "scene.png"), cv2.IMREAD_COLOR)
     gray = cv2.cvtColor(scene, cv2.COLOR_BGR2GRAY).astype(np.float32)
-    expected = np.where(gray > 0.6 * gray.max(), 255, 0).astype(np.uint8)
+    expected = np.where(gray > 0.75 * gray.max(), 255, 0).astype(np.uint8)
     for name in masks:
         mask = cv2.imread(os.path.join(out, name), cv2.IMREAD_UNCHANGED)
         assert mask.shape == expected.shape, (name, mask.shape)
