@@ -71,57 +71,22 @@ class ImageSequenceSource : public Node {
   }
 
   explicit ImageSequenceSource(const Params& p)
-      : fps_(p.get_float("fps")),
-        format_(p.get_enum_label("format")),
+      : format_(p.get_enum_label("format")),
         frame_id_(p.get_string("frame_id")),
-        loop_(p.get_bool("loop")) {
-    const std::string spec = p.get_path("path");
-    const auto files = list_files(spec,
-                                  {".png", ".jpg", ".jpeg", ".bmp", ".tif", ".tiff", ".pgm",
-                                   ".ppm"},
-                                  "image_sequence_source");
-    const std::string mode = p.get_enum_label("timestamps");
-    const int64_t unit = mode == "name_ms" ? 1000000 : mode == "name_us" ? 1000 : 1;
-    for (const auto& f : files) {
-      Frame frame{f, 0};
-      if (mode != "fps") {
-        const auto n = last_number_in_name(f);
-        if (!n)
-          throw std::invalid_argument("image_sequence_source: '" + f.string() +
-                                      "': timestamps = " + mode +
-                                      " needs digits in the file name");
-        frame.timestamp_ns = *n * unit;
-      }
-      frames_.push_back(frame);
-    }
-    from_names_ = mode != "fps";
-    if (from_names_) {
-      std::stable_sort(frames_.begin(), frames_.end(), [](const Frame& a, const Frame& b) {
-        return a.timestamp_ns < b.timestamp_ns;
-      });
-      const int64_t span = frames_.back().timestamp_ns - frames_.front().timestamp_ns;
-      const int64_t step = frames_.size() > 1 ? span / int64_t(frames_.size() - 1) : 0;
-      loop_shift_ns_ = span + std::max<int64_t>(step, 1);
-    }
-  }
+        files_(p.get_path("path"),
+               {".png", ".jpg", ".jpeg", ".bmp", ".tif", ".tiff", ".pgm", ".ppm"},
+               p.get_enum_label("timestamps"), p.get_float("fps"), p.get_bool("loop"),
+               "image_sequence_source") {}
 
   void start() {
-    info("image_sequence_source: " + std::to_string(frames_.size()) + " frames");
+    info("image_sequence_source: " + std::to_string(files_.size()) + " frames");
   }
-  void reset() {
-    next_ = 0;
-    pass_ = 0;
-    emitted_ = 0;
-  }
+  void reset() { files_.rewind(); }
 
   saccade_status_t process(Context& ctx) {
-    if (next_ >= frames_.size()) {
-      if (!loop_) return SACCADE_END_OF_STREAM;
-      next_ = 0;
-      ++pass_;
-    }
-    const Frame& frame = frames_[next_++];
-    const std::string file = frame.file.string();
+    const auto frame = files_.next();
+    if (!frame) return SACCADE_END_OF_STREAM;
+    const std::string file = frame->file->string();
     image_ = cv::imread(file, cv::IMREAD_UNCHANGED);
     if (image_.empty())
       throw Error(SACCADE_ERROR_IO, "image_sequence_source: '" + file +
@@ -161,28 +126,15 @@ class ImageSequenceSource : public Node {
     if (!same_buffer(dst, out))
       throw Error(SACCADE_ERROR_INTERNAL, "image_sequence_source: conversion reallocated");
 
-    out.packet()->timestamp_ns = from_names_ ? frame.timestamp_ns + pass_ * loop_shift_ns_
-                                          : frame_time_ns(emitted_, fps_);
-    ++emitted_;
+    out.packet()->timestamp_ns = frame->timestamp_ns;
     set_frame_id(out.packet(), frame_id_);
     return SACCADE_OK;
   }
 
  private:
-  struct Frame {
-    fs::path file;
-    int64_t timestamp_ns;
-  };
-  double fps_;
   std::string format_;
   std::string frame_id_;
-  bool loop_;
-  bool from_names_ = false;
-  std::vector<Frame> frames_;
-  int64_t loop_shift_ns_ = 0;
-  size_t next_ = 0;
-  int64_t pass_ = 0;
-  uint64_t emitted_ = 0;
+  FileSequence files_;
   cv::Mat image_;
 };
 

@@ -229,4 +229,75 @@ inline int64_t frame_time_ns(uint64_t index, double fps) {
   return static_cast<int64_t>(static_cast<long double>(index) * 1e9L / fps + 0.5L);
 }
 
+// The files of a file-per-packet source in playback order, with their timestamps: at a constant
+// `fps`, or ("name_ns" / "name_us" / "name_ms") from the last number in each file name, files
+// then sorted by it. When looping, name timestamps keep increasing by the sequence's span plus
+// one mean step per pass.
+class FileSequence {
+ public:
+  struct Item {
+    const fs::path* file;
+    int64_t timestamp_ns;
+  };
+
+  FileSequence(const std::string& spec, const std::set<std::string>& extensions,
+               const std::string& timestamps, double fps, bool loop, const std::string& what)
+      : fps_(fps), loop_(loop), from_names_(timestamps != "fps") {
+    const int64_t unit = timestamps == "name_ms" ? 1000000 : timestamps == "name_us" ? 1000 : 1;
+    for (auto& f : list_files(spec, extensions, what)) {
+      int64_t t = 0;
+      if (from_names_) {
+        const auto n = last_number_in_name(f);
+        if (!n)
+          throw std::invalid_argument(what + ": '" + f.string() + "': timestamps = " +
+                                      timestamps + " needs digits in the file name");
+        t = *n * unit;
+      }
+      frames_.push_back({std::move(f), t});
+    }
+    if (from_names_ && !frames_.empty()) {
+      std::stable_sort(frames_.begin(), frames_.end(),
+                       [](const Frame& a, const Frame& b) { return a.timestamp_ns < b.timestamp_ns; });
+      const int64_t span = frames_.back().timestamp_ns - frames_.front().timestamp_ns;
+      const int64_t step = frames_.size() > 1 ? span / int64_t(frames_.size() - 1) : 0;
+      loop_shift_ns_ = span + std::max<int64_t>(step, 1);
+    }
+  }
+
+  size_t size() const { return frames_.size(); }
+
+  // The next file, or nothing at the end (never when looping).
+  std::optional<Item> next() {
+    if (next_ >= frames_.size()) {
+      if (!loop_ || frames_.empty()) return std::nullopt;
+      next_ = 0;
+      ++pass_;
+    }
+    const Frame& f = frames_[next_++];
+    const int64_t t = from_names_ ? f.timestamp_ns + pass_ * loop_shift_ns_ : frame_time_ns(emitted_, fps_);
+    ++emitted_;
+    return Item{&f.file, t};
+  }
+
+  void rewind() {
+    next_ = 0;
+    pass_ = 0;
+    emitted_ = 0;
+  }
+
+ private:
+  struct Frame {
+    fs::path file;
+    int64_t timestamp_ns;
+  };
+  double fps_;
+  bool loop_;
+  bool from_names_;
+  std::vector<Frame> frames_;
+  int64_t loop_shift_ns_ = 0;
+  size_t next_ = 0;
+  int64_t pass_ = 0;
+  uint64_t emitted_ = 0;
+};
+
 }  // namespace saccade::io

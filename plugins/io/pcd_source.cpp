@@ -79,47 +79,17 @@ class PcdSource : public Node {
   }
 
   explicit PcdSource(const Params& p)
-      : fps_(p.get_float("fps")), frame_id_(p.get_string("frame_id")), loop_(p.get_bool("loop")) {
-    const auto files = list_files(p.get_path("path"), {".pcd"}, "pcd_source");
-    const std::string mode = p.get_enum_label("timestamps");
-    from_names_ = mode != "fps";
-    const int64_t unit = mode == "name_ms" ? 1000000 : mode == "name_us" ? 1000 : 1;
-    for (const auto& f : files) {
-      Frame frame{f, 0};
-      if (from_names_) {
-        const auto n = last_number_in_name(f);
-        if (!n)
-          throw std::invalid_argument("pcd_source: '" + f.string() + "': timestamps = " + mode +
-                                      " needs digits in the file name");
-        frame.timestamp_ns = *n * unit;
-      }
-      frames_.push_back(frame);
-    }
-    if (from_names_) {
-      std::stable_sort(frames_.begin(), frames_.end(), [](const Frame& a, const Frame& b) {
-        return a.timestamp_ns < b.timestamp_ns;
-      });
-      const int64_t span = frames_.back().timestamp_ns - frames_.front().timestamp_ns;
-      const int64_t step = frames_.size() > 1 ? span / int64_t(frames_.size() - 1) : 0;
-      loop_shift_ns_ = span + std::max<int64_t>(step, 1);
-    }
-  }
+      : frame_id_(p.get_string("frame_id")),
+        files_(p.get_path("path"), {".pcd"}, p.get_enum_label("timestamps"), p.get_float("fps"),
+               p.get_bool("loop"), "pcd_source") {}
 
-  void start() { info("pcd_source: " + std::to_string(frames_.size()) + " clouds"); }
-  void reset() {
-    next_ = 0;
-    pass_ = 0;
-    emitted_ = 0;
-  }
+  void start() { info("pcd_source: " + std::to_string(files_.size()) + " clouds"); }
+  void reset() { files_.rewind(); }
 
   saccade_status_t process(Context& ctx) {
-    if (next_ >= frames_.size()) {
-      if (!loop_) return SACCADE_END_OF_STREAM;
-      next_ = 0;
-      ++pass_;
-    }
-    const Frame& frame = frames_[next_++];
-    const std::string file = frame.file.string();
+    const auto frame = files_.next();
+    if (!frame) return SACCADE_END_OF_STREAM;
+    const std::string file = frame->file->string();
     pcl::PCDReader reader;
     // PCL 1.13 crashes reading the body of a file whose header has no fields: check it first.
     Eigen::Vector4f origin;
@@ -172,27 +142,14 @@ class PcdSource : public Node {
           std::memcpy(dst + out->offset_rgb, rgba, sizeof rgba);
         }
       }
-    out.packet->timestamp_ns = from_names_ ? frame.timestamp_ns + pass_ * loop_shift_ns_
-                                           : frame_time_ns(emitted_, fps_);
-    ++emitted_;
+    out.packet->timestamp_ns = frame->timestamp_ns;
     set_frame_id(out.packet, frame_id_);
     return SACCADE_OK;
   }
 
  private:
-  struct Frame {
-    fs::path file;
-    int64_t timestamp_ns;
-  };
-  double fps_;
   std::string frame_id_;
-  bool loop_;
-  bool from_names_ = false;
-  std::vector<Frame> frames_;
-  int64_t loop_shift_ns_ = 0;
-  size_t next_ = 0;
-  int64_t pass_ = 0;
-  uint64_t emitted_ = 0;
+  FileSequence files_;
   pcl::PCLPointCloud2 cloud_;
 };
 
