@@ -18,6 +18,10 @@ packages=(
   python3-opencv python3-numpy
   # PCD source and writer (plugins/io, saccade_io_pcl)
   libpcl-dev
+  # simulator (plugins/sim): Eigen geometry; espeak-ng synthesizes the simulated voices
+  libeigen3-dev espeak-ng
+  # test oracles for the systems (scipy, scikit-learn) and OpenCV's sample data
+  python3-scipy python3-sklearn opencv-doc opencv-data
 )
 
 missing=()

@@ -1,0 +1,177 @@
+// The state of a scene at a time t: where each person stands and looks, whether they speak,
+// where the robot and its sensor mounts are, the light level and the room at a point; and the
+// deterministic seeding of every random stream. Everything is a pure function of (scene, t).
+#include "saccade/sim/scene.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string_view>
+
+namespace saccade::sim {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+double wrap_angle(double a) {
+  a = std::fmod(a + kPi, 2.0 * kPi);
+  if (a < 0) a += 2.0 * kPi;
+  return a - kPi;
+}
+
+// Linear interpolation of angles along the shorter way round.
+double lerp_angle(double a, double b, double f) { return a + f * wrap_angle(b - a); }
+
+// Index i of the segment [keys[i], keys[i+1]] holding t, and the fraction within it; t before
+// the first key gives (0, 0), after the last (last, 0).
+template <typename K>
+std::pair<size_t, double> locate(const std::vector<K>& keys, double t) {
+  if (keys.empty() || t <= keys.front().t) return {0, 0.0};
+  if (t >= keys.back().t) return {keys.size() - 1, 0.0};
+  const auto next = std::upper_bound(keys.begin(), keys.end(), t,
+                                     [](double v, const K& k) { return v < k.t; });
+  const size_t i = size_t(next - keys.begin()) - 1;
+  const double span = keys[i + 1].t - keys[i].t;
+  return {i, span > 0 ? (t - keys[i].t) / span : 0.0};
+}
+
+bool moves(const Waypoint& a, const Waypoint& b) { return (b.position - a.position).norm() > 1e-6; }
+double travel_yaw(const Waypoint& a, const Waypoint& b) {
+  const Vec2 d = b.position - a.position;
+  return std::atan2(d.y(), d.x());
+}
+
+// Facing direction while at or after waypoint i (not moving): its own yaw, else the direction of
+// the last segment travelled, else +x.
+double resting_yaw(const std::vector<Waypoint>& path, size_t i) {
+  if (path[i].yaw) return *path[i].yaw;
+  for (size_t j = i; j > 0; --j)
+    if (moves(path[j - 1], path[j])) return travel_yaw(path[j - 1], path[j]);
+  return 0.0;
+}
+
+// Where people look when told to look at the robot: its camera.
+Vec3 robot_eye(const Scene& scene, double t) {
+  for (const char* mount : {"pantilt", "bumblebee", "xtion"})
+    if (scene.robot.mounts.count(mount)) return mount_pose(scene, mount, t).translation();
+  Iso3 robot = robot_at(scene, t);
+  return robot * Vec3(0, 0, 1.2);
+}
+
+uint64_t splitmix64(uint64_t x) {
+  x += 0x9e3779b97f4a7c15ull;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
+  return x ^ (x >> 31);
+}
+
+}  // namespace
+
+uint64_t stream_seed(uint64_t scene_seed, const std::string& stream, uint64_t index) {
+  uint64_t h = 0xcbf29ce484222325ull;  // FNV-1a of the stream name
+  for (unsigned char c : stream) h = (h ^ c) * 0x100000001b3ull;
+  return splitmix64(splitmix64(splitmix64(scene_seed) ^ h) ^ index);
+}
+
+Iso3 robot_at(const Scene& scene, double t) {
+  Iso3 pose = Iso3::Identity();
+  const auto& path = scene.robot.path;
+  if (path.empty()) return pose;
+  const auto [i, f] = locate(path, t);
+  const RobotKey& a = path[i];
+  const RobotKey& b = path[std::min(i + 1, path.size() - 1)];
+  const Vec2 xy = a.position + f * (b.position - a.position);
+  pose.translation() = Vec3(xy.x(), xy.y(), 0.0);
+  pose.linear() = Eigen::AngleAxisd(lerp_angle(a.yaw, b.yaw, f), Vec3::UnitZ()).toRotationMatrix();
+  return pose;
+}
+
+Iso3 mount_pose(const Scene& scene, const std::string& mount, double t) {
+  const auto it = scene.robot.mounts.find(mount);
+  if (it == scene.robot.mounts.end()) {
+    std::string known;
+    for (const auto& [name, m] : scene.robot.mounts) known += (known.empty() ? "" : ", ") + name;
+    throw std::runtime_error("scene '" + scene.name + "' has no sensor mount '" + mount +
+                             "' (its robot has: " + (known.empty() ? "none" : known) + ")");
+  }
+  const Mount& m = it->second;
+  Iso3 robot_T_mount = Iso3::Identity();
+  robot_T_mount.translation() = m.position;
+  robot_T_mount.linear() = (Eigen::AngleAxisd(m.yaw, Vec3::UnitZ()) *
+                            Eigen::AngleAxisd(m.pitch, Vec3::UnitY()) *
+                            Eigen::AngleAxisd(m.roll, Vec3::UnitX()))
+                               .toRotationMatrix();
+  return robot_at(scene, t) * robot_T_mount;
+}
+
+double illumination_at(const Scene& scene, double t) {
+  const auto& keys = scene.illumination;
+  if (keys.empty()) return 1.0;
+  const auto [i, f] = locate(keys, t);
+  const double a = keys[i].value;
+  const double b = keys[std::min(i + 1, keys.size() - 1)].value;
+  return a + f * (b - a);
+}
+
+const Room* room_at(const Scene& scene, const Vec2& xy) {
+  for (const Room& room : scene.rooms)
+    if (xy.x() >= room.min.x() && xy.x() <= room.max.x() && xy.y() >= room.min.y() &&
+        xy.y() <= room.max.y())
+      return &room;
+  return nullptr;
+}
+
+PersonState person_at(const Scene& scene, const Person& person, double t) {
+  PersonState s;
+  const auto& path = person.path;
+  if (!path.empty()) {
+    const auto [i, f] = locate(path, t);
+    const Waypoint& a = path[i];
+    const Waypoint& b = path[std::min(i + 1, path.size() - 1)];
+    const Vec2 xy = a.position + f * (b.position - a.position);
+    s.position = Vec3(xy.x(), xy.y(), 0.0);
+    if (f > 0.0 && moves(a, b)) {
+      s.body_yaw = travel_yaw(a, b);
+    } else if (f > 0.0 && a.yaw && b.yaw) {
+      s.body_yaw = lerp_angle(*a.yaw, *b.yaw, f);  // turning on the spot
+    } else {
+      s.body_yaw = resting_yaw(path, i);
+    }
+    s.sitting = a.posture == Waypoint::Posture::sitting;
+  }
+  // A seated person's crown is about 0.74 of their standing height above the floor.
+  s.top = s.sitting ? 0.74 * person.height : person.height;
+  const Vec3 forward(std::cos(s.body_yaw), std::sin(s.body_yaw), 0.0);
+  s.head_center = s.position + 0.02 * forward + Vec3(0, 0, s.top - 0.5 * person.head_height);
+
+  // Head direction: every key gives a world yaw and a pitch; interpolate between the two keys.
+  auto key_direction = [&](const HeadKey& k) {
+    if (!k.look_at_robot) return std::pair<double, double>{s.body_yaw + k.yaw, k.pitch};
+    const Vec3 d = robot_eye(scene, t) - s.head_center;
+    const double horizontal = std::hypot(d.x(), d.y());
+    return std::pair<double, double>{std::atan2(d.y(), d.x()) + k.yaw,
+                                     std::atan2(-d.z(), horizontal) + k.pitch};
+  };
+  double yaw = s.body_yaw, pitch = 0.0;
+  if (!person.head.empty()) {
+    const auto [i, f] = locate(person.head, t);
+    const auto [ya, pa] = key_direction(person.head[i]);
+    const auto [yb, pb] = key_direction(person.head[std::min(i + 1, person.head.size() - 1)]);
+    yaw = lerp_angle(ya, yb, f);
+    pitch = pa + f * (pb - pa);
+  }
+  s.head_yaw_world = wrap_angle(yaw);
+  s.head_pitch = pitch;
+  s.head_rotation = (Eigen::AngleAxisd(s.head_yaw_world, Vec3::UnitZ()) *
+                     Eigen::AngleAxisd(s.head_pitch, Vec3::UnitY()))
+                        .toRotationMatrix();
+
+  for (const Utterance& u : person.speech)
+    if (t >= u.start && t < u.end) {
+      s.speaking = true;
+      s.utterance = &u;
+      break;
+    }
+  return s;
+}
+
+}  // namespace saccade::sim

@@ -1,0 +1,193 @@
+// Scene state at a time, against hand-computed positions, angles and poses.
+#include "saccade/sim/scene.hpp"
+
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <set>
+
+namespace sim = saccade::sim;
+using sim::Vec2;
+using sim::Vec3;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+sim::Waypoint at(double t, double x, double y) {
+  sim::Waypoint w;
+  w.t = t;
+  w.position = Vec2(x, y);
+  return w;
+}
+
+sim::Scene one_walker() {
+  sim::Scene scene;
+  scene.name = "test";
+  sim::Person p;
+  p.id = "walker";
+  p.height = 1.80;
+  p.head_height = 0.24;
+  p.path = {at(0, 0, 0), at(2, 2, 0), at(3, 2, 0), at(4, 2, 2)};
+  scene.people.push_back(p);
+  sim::RobotKey r;
+  r.position = Vec2(4, 0);
+  r.yaw = kPi;  // facing -x, toward the walker
+  scene.robot.path = {r};
+  sim::Mount cam;
+  cam.position = Vec3(0.1, 0, 1.2);
+  cam.pitch = 0.1;
+  scene.robot.mounts["pantilt"] = cam;
+  return scene;
+}
+
+}  // namespace
+
+TEST_CASE("people walk their waypoints and face where they go") {
+  sim::Scene scene = one_walker();
+  const sim::Person& p = scene.people[0];
+
+  auto s = sim::person_at(scene, p, 1.0);
+  CHECK(s.position.x() == doctest::Approx(1.0));
+  CHECK(s.position.y() == doctest::Approx(0.0));
+  CHECK(s.body_yaw == doctest::Approx(0.0));
+  CHECK(s.top == doctest::Approx(1.80));
+  CHECK(s.head_center.z() == doctest::Approx(1.80 - 0.12));
+
+  // Standing still between t = 2 and 3 keeps the last direction of travel.
+  s = sim::person_at(scene, p, 2.5);
+  CHECK(s.position.x() == doctest::Approx(2.0));
+  CHECK(s.body_yaw == doctest::Approx(0.0));
+
+  // Walking north: yaw 90°.
+  s = sim::person_at(scene, p, 3.5);
+  CHECK(s.position.y() == doctest::Approx(1.0));
+  CHECK(s.body_yaw == doctest::Approx(kPi / 2));
+
+  // Before the first and after the last waypoint the ends hold.
+  CHECK(sim::person_at(scene, p, -1.0).position.x() == doctest::Approx(0.0));
+  s = sim::person_at(scene, p, 10.0);
+  CHECK(s.position.y() == doctest::Approx(2.0));
+  CHECK(s.body_yaw == doctest::Approx(kPi / 2));
+}
+
+TEST_CASE("an explicit yaw turns a standing person on the spot, sitting lowers the head") {
+  sim::Scene scene = one_walker();
+  sim::Person& p = scene.people[0];
+  p.path = {at(0, 1, 1), at(2, 1, 1)};
+  p.path[0].yaw = 0.0;
+  p.path[1].yaw = kPi / 2;
+  p.path[1].posture = sim::Waypoint::Posture::sitting;
+  auto s = sim::person_at(scene, p, 1.0);
+  CHECK(s.body_yaw == doctest::Approx(kPi / 4));
+  CHECK_FALSE(s.sitting);
+  s = sim::person_at(scene, p, 2.0);
+  CHECK(s.sitting);
+  CHECK(s.top == doctest::Approx(0.74 * 1.80));
+}
+
+TEST_CASE("head keys: offsets from the body, and looking at the robot's camera") {
+  sim::Scene scene = one_walker();
+  sim::Person& p = scene.people[0];
+  p.path = {at(0, 0, 0)};
+  p.path[0].yaw = 0.0;
+  sim::HeadKey k0;
+  k0.t = 0;
+  k0.yaw = kPi / 2;  // turned left
+  sim::HeadKey k1;
+  k1.t = 2;
+  k1.look_at_robot = true;
+  p.head = {k0, k1};
+
+  auto s = sim::person_at(scene, p, 0.0);
+  CHECK(s.head_yaw_world == doctest::Approx(kPi / 2));
+  // Face direction = head frame's x axis in the world.
+  const Vec3 face = s.head_rotation * Vec3::UnitX();
+  CHECK(face.y() == doctest::Approx(1.0));
+
+  // The camera: robot at (4, 0) facing -x, mount 0.1 m forward → (3.9, 0, 1.2).
+  s = sim::person_at(scene, p, 2.0);
+  const double drop = s.head_center.z() - 1.2;
+  CHECK(s.head_yaw_world == doctest::Approx(0.0));
+  CHECK(s.head_pitch == doctest::Approx(std::atan2(drop, 3.9 - s.head_center.x())));
+  const Vec3 look = s.head_rotation * Vec3::UnitX();
+  CHECK(look.z() == doctest::Approx(-std::sin(s.head_pitch)));
+
+  // Halfway, the yaw is halfway between 90° and 0°.
+  s = sim::person_at(scene, p, 1.0);
+  CHECK(s.head_yaw_world == doctest::Approx(kPi / 4));
+}
+
+TEST_CASE("speaking intervals") {
+  sim::Scene scene = one_walker();
+  sim::Person& p = scene.people[0];
+  sim::Utterance u;
+  u.start = 1.0;
+  u.end = 2.0;
+  u.text = "hello";
+  p.speech = {u};
+  CHECK_FALSE(sim::person_at(scene, p, 0.99).speaking);
+  auto s = sim::person_at(scene, p, 1.0);
+  CHECK(s.speaking);
+  CHECK(s.utterance == &p.speech[0]);
+  CHECK_FALSE(sim::person_at(scene, p, 2.0).speaking);
+}
+
+TEST_CASE("robot and mount poses compose robot motion with the mount") {
+  sim::Scene scene = one_walker();
+  sim::RobotKey a, b;
+  a.t = 0;
+  a.position = Vec2(0, 0);
+  a.yaw = 0;
+  b.t = 10;
+  b.position = Vec2(10, 0);
+  b.yaw = kPi / 2;
+  scene.robot.path = {a, b};
+  const auto robot = sim::robot_at(scene, 5.0);
+  CHECK(robot.translation().x() == doctest::Approx(5.0));
+  const Vec3 heading = robot.linear() * Vec3::UnitX();
+  CHECK(std::atan2(heading.y(), heading.x()) == doctest::Approx(kPi / 4));
+
+  // Mount 0.1 m forward, 1.2 m up, pitched down by 0.1 rad: its x axis points forward-down.
+  const auto mount = sim::mount_pose(scene, "pantilt", 10.0);
+  CHECK(mount.translation().x() == doctest::Approx(10.0));
+  CHECK(mount.translation().y() == doctest::Approx(0.1));
+  CHECK(mount.translation().z() == doctest::Approx(1.2));
+  const Vec3 axis = mount.linear() * Vec3::UnitX();
+  CHECK(axis.y() == doctest::Approx(std::cos(0.1)));
+  CHECK(axis.z() == doctest::Approx(-std::sin(0.1)));
+
+  CHECK_THROWS_WITH_AS(sim::mount_pose(scene, "xtion", 0.0),
+                       "scene 'test' has no sensor mount 'xtion' (its robot has: pantilt)",
+                       std::runtime_error);
+}
+
+TEST_CASE("illumination, rooms and random streams") {
+  sim::Scene scene = one_walker();
+  CHECK(sim::illumination_at(scene, 3.0) == 1.0);
+  scene.illumination = {{2.0, 1.0}, {4.0, 0.5}};
+  CHECK(sim::illumination_at(scene, 0.0) == doctest::Approx(1.0));
+  CHECK(sim::illumination_at(scene, 3.0) == doctest::Approx(0.75));
+  CHECK(sim::illumination_at(scene, 9.0) == doctest::Approx(0.5));
+
+  sim::Room kitchen;
+  kitchen.label = "kitchen";
+  kitchen.min = Vec2(0, 0);
+  kitchen.max = Vec2(3, 4);
+  sim::Room hall = kitchen;
+  hall.label = "hallway";
+  hall.min = Vec2(3, 0);
+  hall.max = Vec2(5, 4);
+  scene.rooms = {kitchen, hall};
+  CHECK(sim::room_at(scene, Vec2(1, 1))->label == "kitchen");
+  CHECK(sim::room_at(scene, Vec2(4, 3))->label == "hallway");
+  CHECK(sim::room_at(scene, Vec2(6, 1)) == nullptr);
+
+  // Streams differ by seed, name and index, and repeat exactly.
+  std::set<uint64_t> seeds;
+  for (uint64_t seed : {1, 2})
+    for (const char* name : {"xtion.depth", "xtion.color"})
+      for (uint64_t i : {0, 1, 2}) seeds.insert(sim::stream_seed(seed, name, i));
+  CHECK(seeds.size() == 12);
+  CHECK(sim::stream_seed(7, "a", 3) == sim::stream_seed(7, "a", 3));
+}
