@@ -11,6 +11,7 @@
 #include <opencv2/core.hpp>
 
 #include <cstdint>
+#include <memory>
 #include <random>
 #include <string>
 #include <vector>
@@ -43,6 +44,8 @@ struct World {
   double t = 0.0;
   double light_gain = 1.0;
   std::vector<Primitive> primitives;
+  // Materials made by world_at that primitives point to (skin); shared so copies stay valid.
+  std::vector<std::shared_ptr<const Material>> owned_materials;
 };
 
 World world_at(const Scene& scene, double t);
@@ -54,6 +57,9 @@ struct Hit {
   const Primitive* primitive = nullptr;  // nullptr for floor / ceiling
   Owner owner;
   Vec2 uv;  // surface coordinates in metres for the texture
+  // Size of one sample on the surface (metres) for texture filtering: albedo() fades pattern
+  // detail finer than about two samples. 0 = unfiltered.
+  double footprint = 0.0;
 };
 
 // Nearest hit along a ray (unit direction) within (0, max_distance]; false when none.
@@ -133,7 +139,10 @@ struct LaserScan {
 };
 
 // Row r (slice) has tilt = fov_v/2 − r·fov_v/(slices−1) (top row looks up); column c has
-// azimuth = fov_h/2 − c·fov_h/(points−1) (column 0 is the scanner's left).
+// azimuth = fov_h/2 − c·fov_h/(points−1) (column 0 is the scanner's left). The scan plane is
+// the mount's x-y plane tilted about its y axis, so the ray of (tilt, azimuth) in the mount frame
+// is (cos az·cos tilt, sin az, cos az·sin tilt). Reflectance = material reflectance ×
+// (0.8 + 0.2·cos incidence), clipped to 1.
 void scan_laser(const Scene& scene, const std::string& mount, double t_start,
                 const LaserScanner& scanner, uint64_t noise_seed, LaserScan& out);
 
