@@ -306,6 +306,25 @@ TEST_CASE("relative paths resolve against the scene file's folder; base files in
   CHECK(fs::equivalent(added.solids[0].material.texture.image, dir / "textures" / "poster.png"));
 }
 
+// Distance from a floor point to a solid's footprint (box rotated by its yaw; cylinder as an
+// ellipse approximated by its larger radius, the scenes' cylinders are round).
+double footprint_distance(const sim::Solid& s, const sim::Vec2& p) {
+  const sim::Vec2 d = p - s.center.head<2>();
+  if (s.shape == sim::Solid::Shape::cylinder) return d.norm() - 0.5 * std::max(s.size.x(), s.size.y());
+  const double c = std::cos(s.yaw), sn = std::sin(s.yaw);
+  const sim::Vec2 local(c * d.x() + sn * d.y(), -sn * d.x() + c * d.y());
+  const sim::Vec2 outside((std::abs(local.x()) - s.size.x() / 2), (std::abs(local.y()) - s.size.y() / 2));
+  return outside.cwiseMax(0.0).norm() + std::min(0.0, outside.maxCoeff());
+}
+
+// The nearest obstacle standing on the floor (walls, doors, furniture; not posters or lintels).
+std::pair<double, std::string> clearance(const sim::Scene& scene, const sim::Vec2& p) {
+  std::pair<double, std::string> nearest{1e9, ""};
+  for (const auto& s : scene.solids)
+    if (s.center.z() < 0.3) nearest = std::min(nearest, {footprint_distance(s, p), s.id});
+  return nearest;
+}
+
 TEST_CASE("every scene in configs/scenes loads") {
   const fs::path dir = fs::path(SACCADE_SOURCE_DIR) / "configs" / "scenes";
   std::vector<fs::path> files;
@@ -319,5 +338,48 @@ TEST_CASE("every scene in configs/scenes loads") {
     CHECK_NOTHROW(scene = sim::load_scene(file.string()));
     CHECK_FALSE(scene.robot.path.empty());
     CHECK(scene.duration > 0);
+    // Nobody walks through walls or furniture: the robot keeps 0.25 m, a standing person 0.15 m
+    // (half a body depth) from every obstacle, and always stands in a room.
+    for (double t = 0; t <= scene.duration; t += 0.1) {
+      CAPTURE(t);
+      const sim::Vec2 robot = sim::robot_at(scene, t).translation().head<2>();
+      const auto [robot_gap, robot_obstacle] = clearance(scene, robot);
+      CAPTURE(robot_obstacle);
+      CHECK(robot_gap >= 0.25);
+      CHECK(sim::room_at(scene, robot) != nullptr);
+      for (const auto& person : scene.people) {
+        const auto state = sim::person_at(scene, person, t);
+        if (state.sitting) continue;
+        const auto [gap, obstacle] = clearance(scene, state.position.head<2>());
+        CAPTURE(person.id);
+        CAPTURE(obstacle);
+        CHECK(gap >= 0.15);
+        CHECK(sim::room_at(scene, state.position.head<2>()) != nullptr);
+        CHECK((state.position.head<2>() - robot).norm() >= 0.6);
+      }
+    }
   }
+}
+
+TEST_CASE("the apartment variants differ from the apartment as their files say") {
+  const std::string dir = SACCADE_SOURCE_DIR "/configs/scenes/";
+  const auto base = sim::load_scene(dir + "apartment.yaml");
+  const auto moved = sim::load_scene(dir + "apartment_rearranged.yaml");
+  const auto person = sim::load_scene(dir + "apartment_person.yaml");
+  // Same rooms, walls and tour; at least five pieces moved or turned, none lost.
+  CHECK(moved.rooms.size() == 4);
+  CHECK(moved.solids.size() == base.solids.size());
+  CHECK(moved.robot.path.size() == base.robot.path.size());
+  int changed = 0;
+  for (const auto& b : base.solids) {
+    const auto m = std::find_if(moved.solids.begin(), moved.solids.end(),
+                                [&](const sim::Solid& s) { return s.id == b.id; });
+    REQUIRE(m != moved.solids.end());
+    if ((m->center - b.center).norm() > 0.05 || std::abs(m->yaw - b.yaw) > 0.05) ++changed;
+  }
+  CHECK(changed >= 5);
+  CHECK(base.people.empty());
+  REQUIRE(person.people.size() == 1);
+  CHECK(person.solids.size() == base.solids.size());
+  CHECK(person.duration == base.duration);
 }
