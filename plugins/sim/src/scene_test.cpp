@@ -383,3 +383,23 @@ TEST_CASE("the apartment variants differ from the apartment as their files say")
   CHECK(person.solids.size() == base.solids.size());
   CHECK(person.duration == base.duration);
 }
+
+TEST_CASE("the annotated example in docs/scenes.md loads") {
+  std::ifstream in(SACCADE_SOURCE_DIR "/docs/scenes.md");
+  REQUIRE(in);
+  std::string line, example;
+  bool inside = false, done = false;
+  while (!done && std::getline(in, line)) {
+    if (!inside && line == "## Example (annotated)") inside = true;
+    else if (inside && line == "```yaml") example = "\n";
+    else if (inside && !example.empty() && line == "```") done = true;
+    else if (!example.empty()) example += line + "\n";
+  }
+  REQUIRE(done);
+  const auto scene = sim::parse_scene(example, "scenes.md", SACCADE_SOURCE_DIR "/configs/scenes");
+  CHECK(scene.name == "example");
+  CHECK(scene.solids.size() == 3 + 6);  // three pieces; north and south whole, east in three
+  CHECK(scene.solids[0].id == "box1");
+  CHECK(scene.people.at(0).head.at(1).look_at_robot);
+  CHECK(scene.rooms.at(0).walls.texture.kind == sim::TextureKind::noise);
+}
