@@ -1,0 +1,27 @@
+# saccade_saliency: static visual saliency nodes (spectral_residual, depth_bias).
+saccade_add_plugin(NAME saccade_saliency
+  SOURCES plugin.cpp spectral_residual.cpp depth_bias.cpp
+  LIBRARIES opencv_core opencv_imgproc)
+set_property(GLOBAL APPEND PROPERTY SACCADE_FIRST_PARTY_PLUGINS saccade_saliency)
+
+if(BUILD_TESTING)
+  file(GLOB SACCADE_SALIENCY_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+  if(SACCADE_SALIENCY_TESTS)
+    add_executable(saccade_saliency_tests ${CMAKE_SOURCE_DIR}/tests/doctest_main.cpp
+      ${SACCADE_SALIENCY_TESTS})
+    target_link_libraries(saccade_saliency_tests PRIVATE saccade_core doctest::doctest
+      opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio)
+    # OpenCV contrib's spectral residual (opencv_saliency) is the peer the node is compared to.
+    find_package(OpenCV QUIET COMPONENTS saliency)
+    if(OpenCV_saliency_FOUND OR TARGET opencv_saliency)
+      target_link_libraries(saccade_saliency_tests PRIVATE opencv_saliency)
+      target_compile_definitions(saccade_saliency_tests PRIVATE SACCADE_HAVE_OPENCV_SALIENCY=1)
+    endif()
+    add_dependencies(saccade_saliency_tests saccade_saliency)
+    target_compile_definitions(saccade_saliency_tests PRIVATE
+      SACCADE_SALIENCY_PLUGIN="$<TARGET_FILE:saccade_saliency>"
+      SACCADE_SALIENCY_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
+      SACCADE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+    add_test(NAME saliency COMMAND saccade_saliency_tests)
+  endif()
+endif()
