@@ -20,6 +20,7 @@ packages=(
   libpcl-dev
   # simulator (plugins/sim): Eigen geometry; espeak-ng synthesizes the simulated voices
   libeigen3-dev espeak-ng
+  libsamplerate0-dev
   # test oracles for the systems (scipy, scikit-learn) and OpenCV's sample data
   python3-scipy python3-sklearn opencv-doc opencv-data
 )

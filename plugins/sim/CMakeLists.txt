@@ -3,6 +3,7 @@
 # itself. Sources: src/*.cpp; unit tests: src/*_test.cpp; benchmark: bench/sim_bench.cpp.
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
+pkg_check_modules(SAMPLERATE REQUIRED IMPORTED_TARGET samplerate)
 
 file(GLOB _sim_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 list(FILTER _sim_sources EXCLUDE REGEX "_test\\.cpp$")
@@ -10,7 +11,7 @@ add_library(saccade_sim STATIC ${_sim_sources})
 set_target_properties(saccade_sim PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(saccade_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(saccade_sim PUBLIC Eigen3::Eigen opencv_core opencv_imgproc opencv_imgcodecs
-  PRIVATE yaml-cpp nlohmann_json::nlohmann_json PkgConfig::SNDFILE)
+  PRIVATE yaml-cpp nlohmann_json::nlohmann_json PkgConfig::SNDFILE PkgConfig::SAMPLERATE)
 # Public so that users of truth.hpp get nlohmann's forward declarations.
 target_link_libraries(saccade_sim PUBLIC nlohmann_json::nlohmann_json)
 

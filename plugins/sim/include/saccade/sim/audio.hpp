@@ -18,15 +18,21 @@ namespace saccade::sim {
 // Mono sample buffers at a fixed rate, one per distinct (text, voice) or wav file, made on
 // first use. espeak-ng runs as a subprocess (`espeak-ng --stdout`); its 22.05 kHz output is
 // resampled. Throws std::runtime_error naming the text and what failed (e.g. espeak-ng missing).
+// Every buffer is normalized to an RMS of 1 (levels are applied by the renderer).
 class SoundBank {
  public:
   explicit SoundBank(uint32_t sample_rate);
   const std::vector<float>& speech(const std::string& text, const Voice& voice);
   const std::vector<float>& wav(const std::string& path);
   uint32_t sample_rate() const { return rate_; }
+  // The espeak-ng program: a path, or a name looked up in PATH. Default: $SACCADE_ESPEAK_NG
+  // if set, else "espeak-ng".
+  void set_espeak_program(std::string program) { espeak_ = std::move(program); }
+  const std::string& espeak_program() const { return espeak_; }
 
  private:
   uint32_t rate_;
+  std::string espeak_;
   std::map<std::string, std::vector<float>> cache_;
 };
 
@@ -43,6 +49,7 @@ struct MicrophoneModel {
 // order concatenate seamlessly: every sample is a function of its index only.
 class MicrophoneRenderer {
  public:
+  // Synthesizes or loads every sound of the scene up front (errors surface here).
   MicrophoneRenderer(const Scene& scene, std::string mount, MicrophoneModel model,
                      uint64_t seed);
   void render(uint64_t first_frame, uint32_t frames, float* interleaved);
@@ -63,6 +70,8 @@ class MicrophoneRenderer {
   MicrophoneModel model_;
   uint64_t seed_;
   SoundBank bank_;
+  struct Impl;  // emitters and noise caches (audio.cpp)
+  std::shared_ptr<Impl> impl_;
 };
 
 }  // namespace saccade::sim
