@@ -14,8 +14,8 @@
 //   interpolation  enum area|nearest (default area). area: each output cell is the mean of the
 //                  readings it covers (OpenCV INTER_AREA weights), pixels without a reading
 //                  (0 mm, NaN, ≤ 0, Inf) left out of both the sum and the weight; a cell with no
-//                  reading at all is 0 (area_mean.hpp). nearest: one input pixel per cell (fast, holes stay
-//                  holes until the closing).
+//                  reading at all is 0 (area_mean.hpp). nearest: one input pixel per cell
+//                  (fast; holes stay holes until the closing).
 // The paper inverts the values and sets those out of the sensor's range to zero; it does not
 // say how, so the inversion is linear in metres over [0, max_depth].
 //

@@ -138,8 +138,8 @@ TEST_CASE("depth_bias: time per call (informative, not asserted)") {
       for (int i = 0; i < n; ++i) h.run(*node, in);
       const double us = std::chrono::duration<double, std::micro>(
                             std::chrono::steady_clock::now() - t0).count();
-      MESSAGE("DEPTH16 " << size.width << "x" << size.height << ", " << std::string(interpolation) << ": "
-                         << us / n << " us per call");
+      MESSAGE("DEPTH16 " << size.width << "x" << size.height << ", "
+                         << std::string(interpolation) << ": " << us / n << " us per call");
     }
   }
 }

@@ -1,0 +1,130 @@
+// saccade.motion.mean_abs_diff — fine motion of Ratajczak et al. 2016 §III.D.3, eq. (2): the
+// absolute difference of consecutive frames (the gray reference images) at full resolution,
+// averaged over kernel × kernel pixels, and a "fine motion detected" flag.
+//
+// Ports: in `image` (GRAY8, GRAY16, GRAY32F) → out `motion` (GRAY32F, the input's size, in the
+//        input's gray units: mean |x_t − x_{t−1}| over the kernel window),
+//        out `detected` (vector [detected, max], named: detected = 1 if the largest value of
+//        `motion` is above `threshold`, else 0; max = that largest value).
+// Params:
+//   kernel     int px in [1, 63], odd: side of the box mean (default 7, the paper's N = 7)
+//   threshold  float ≥ 0, input gray units (GRAY8: 0–255) (default 8): fine motion is detected
+//              when max(motion) > threshold. Sensor noise left after the gray reference blend
+//              (α = 0.8) gives box means of about 1–3 levels; a walking person's edges give
+//              tens, so 8 separates them with margin. The paper learned its decision from data
+//              (Table I) without giving the value.
+// First frame (and after reset, or a change of size or format): there is no previous frame, so
+// `motion` is all zero and `detected` is [0, 0] — an output every call keeps downstream sync
+// simple, and zero maps are skipped by the fusion nodes as "no information".
+// Border pixels average the mirrored neighbourhood (OpenCV's BORDER_REFLECT_101).
+//
+//   fine_motion:
+//     plugin: saccade.motion.mean_abs_diff
+//     inputs: { image: gray_reference.reference }
+//     params: { kernel: 7, threshold: 8 }
+#include <saccade/opencv.hpp>
+#include <saccade/plugin.hpp>
+
+#include <opencv2/imgproc.hpp>
+
+#include <cstring>
+#include <stdexcept>
+#include <string>
+
+namespace saccade::motion {
+namespace {
+
+void set_name(const saccade_vector_t& v, uint32_t index, const char* name) {
+  if (v.names)
+    std::strncpy(v.names + size_t(index) * SACCADE_NAME_SIZE, name, SACCADE_NAME_SIZE - 1);
+}
+
+class MeanAbsDiff : public Node {
+ public:
+  static Description describe() {
+    return Description("saccade.motion.mean_abs_diff")
+        .name("Mean absolute difference (fine motion)")
+        .version("1.0.0")
+        .summary("Box mean of |frame_t - frame_t-1| at full resolution, with a detection flag")
+        .vendor("Saccade")
+        .license("Apache-2.0")
+        .tags({"image", "motion"})
+        .paper("R. Ratajczak, D. Pellerin, Q. Labourey, C. Garbay. A Fast Audiovisual Attention "
+               "Model for Human Detection and Localization on a Companion Robot. VISUAL 2016, "
+               "Section III.D.3, Eq. (2)")
+        .flags(SACCADE_NODE_DETERMINISTIC)
+        .input(Port::image("image", {SACCADE_PIXEL_GRAY8, SACCADE_PIXEL_GRAY16,
+                                     SACCADE_PIXEL_GRAY32F})
+                   .doc("Gray frame (e.g. the gray reference image)."))
+        .output(Port::image("motion", {SACCADE_PIXEL_GRAY32F})
+                    .doc("Box mean of |x_t - x_t-1| in the input's units; zero on the first "
+                         "frame."))
+        .output(Port::of("detected", SACCADE_TYPE_VECTOR)
+                    .doc("[detected (1/0), max]: detected = max(motion) > threshold."))
+        .param(Param::Int("kernel", 7)
+                   .range(1, 63)
+                   .unit("px")
+                   .doc("Odd side of the box mean (paper: N = 7)."))
+        .param(Param::Float("threshold", 8.0)
+                   .min(0.0)
+                   .doc("Fine motion is detected when the largest box mean exceeds this "
+                        "(input gray units; GRAY8 0-255)."));
+  }
+
+  explicit MeanAbsDiff(const Params& p)
+      : kernel_(static_cast<int>(p.get_int("kernel"))), threshold_(p.get_float("threshold")) {
+    if (kernel_ % 2 == 0)
+      throw std::invalid_argument("param 'kernel' = " + std::to_string(kernel_) +
+                                  " must be odd (1, 3, 5, ... 63)");
+  }
+
+  void reset() { have_previous_ = false; }
+
+  void process(Context& ctx) {
+    const ImageView in = ctx.image("image");
+    const cv::Mat src = cv_view(in);
+    OutputImage out =
+        ctx.alloc_image("motion", in.width(), in.height(), SACCADE_PIXEL_GRAY32F);
+    if (in.has_intrinsics()) out.set_intrinsics(in.intrinsics());
+    cv::Mat dst = cv_view(out);
+    double max = 0;
+    if (have_previous_ && (previous_.size() != src.size() || previous_format_ != in.format())) {
+      info(std::string("input changed from ") + format_name(previous_format_) + " " +
+           std::to_string(previous_.cols) + "x" + std::to_string(previous_.rows) + " to " +
+           format_name(in.format()) + " " + std::to_string(src.cols) + "x" +
+           std::to_string(src.rows) + "; restarting from this frame");
+      have_previous_ = false;
+    }
+    if (have_previous_) {
+      cv::absdiff(src, previous_, difference_);
+      cv::boxFilter(difference_, dst, CV_32F, cv::Size(kernel_, kernel_));
+      if (!same_buffer(dst, out))
+        throw Error(SACCADE_ERROR_INTERNAL, "mean_abs_diff: OpenCV reallocated the output");
+      cv::minMaxLoc(dst, nullptr, &max);
+    } else {
+      dst.setTo(0);
+    }
+    src.copyTo(previous_);
+    previous_format_ = in.format();
+    have_previous_ = true;
+
+    Output<saccade_vector_t> detected = ctx.alloc_vector("detected", 2, true);
+    detected->data[0] = max > threshold_ ? 1.0f : 0.0f;
+    detected->data[1] = float(max);
+    set_name(*detected, 0, "detected");
+    set_name(*detected, 1, "max");
+  }
+
+ private:
+  int kernel_;
+  double threshold_;
+  bool have_previous_ = false;
+  int32_t previous_format_ = SACCADE_PIXEL_UNKNOWN;
+  cv::Mat previous_, difference_;  // reused between calls
+};
+
+}  // namespace
+
+SACCADE_NODE_CLASS(mean_abs_diff_node, MeanAbsDiff)
+
+}  // namespace saccade::motion
