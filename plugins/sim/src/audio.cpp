@@ -32,9 +32,11 @@
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <limits>
+#include <numeric>
 #include <stdexcept>
 
 extern char** environ;
@@ -208,22 +210,11 @@ cv::Mat unit_power_gaussian(double sigma) {
   return k.t();  // a row kernel
 }
 
-// Standard normal noise of one stream, chunk by chunk.
-std::vector<float> white_chunk(uint64_t seed, const std::string& stream, uint64_t chunk) {
-  Random rng(stream_seed(seed, stream, chunk));
-  std::vector<float> v(kNoiseChunk);
-  for (float& x : v) x = float(rng.normal());
-  return v;
-}
-
-// Chunk `chunk` of a stream's white noise filtered by a centred row kernel; the neighbouring
-// chunks are regenerated for the kernel's reach (chunk 0's left neighbour is index 2^64 - 1).
-std::vector<float> filtered_chunk(uint64_t seed, const std::string& stream, uint64_t chunk,
-                                  const cv::Mat& kernel) {
+// Chunk `cur` of white noise filtered by a centred row kernel, reading into its neighbours
+// `prev` and `next` as far as the kernel reaches.
+std::vector<float> filter_chunk(const std::vector<float>& prev, const std::vector<float>& cur,
+                                const std::vector<float>& next, const cv::Mat& kernel) {
   const int reach = kernel.cols / 2;
-  const auto prev = white_chunk(seed, stream, chunk - 1);
-  const auto cur = white_chunk(seed, stream, chunk);
-  const auto next = white_chunk(seed, stream, chunk + 1);
   cv::Mat row(1, int(kNoiseChunk) + 2 * reach, CV_64F);
   auto* r = row.ptr<double>();
   for (int i = 0; i < reach; ++i) r[i] = prev[kNoiseChunk - size_t(reach) + size_t(i)];
@@ -236,18 +227,25 @@ std::vector<float> filtered_chunk(uint64_t seed, const std::string& stream, uint
   return v;
 }
 
-// Cubic Lagrange interpolation of `clip` at fractional index x; zero outside the clip.
+// Weights of the 4-point (cubic) Lagrange interpolator for samples i-1, i, i+1, i+2 at i + f.
+void lagrange_weights(double f, double w[4]) {
+  w[0] = -f * (f - 1) * (f - 2) / 6;
+  w[1] = (f + 1) * (f - 1) * (f - 2) / 2;
+  w[2] = -(f + 1) * f * (f - 2) / 2;
+  w[3] = (f + 1) * f * (f - 1) / 6;
+}
+
+// `clip` interpolated at fractional index x; zero outside the clip.
 double lagrange(const float* clip, int64_t size, double x) {
   const double fl = std::floor(x);
   const int64_t i = int64_t(fl);
   if (i < -2 || i > size) return 0.0;
-  const double f = x - fl;
-  const double c[4] = {-f * (f - 1) * (f - 2) / 6, (f + 1) * (f - 1) * (f - 2) / 2,
-                       -(f + 1) * f * (f - 2) / 2, (f + 1) * f * (f - 1) / 6};
+  double w[4];
+  lagrange_weights(x - fl, w);
   double sum = 0.0;
   for (int k = 0; k < 4; ++k) {
     const int64_t j = i - 1 + k;
-    if (j >= 0 && j < size) sum += c[k] * clip[j];
+    if (j >= 0 && j < size) sum += w[k] * clip[j];
   }
   return sum;
 }
@@ -364,33 +362,50 @@ struct MicrophoneRenderer::Impl {
   std::vector<Emitter> emitters;
   double ego_amplitude = 0.0, room_amplitude = 0.0;
   cv::Mat motor_kernel, room_kernel;
-  std::map<uint64_t, NoiseChunk> noise;                          // by chunk index
+  std::vector<double> hum;  // one period of the fan hum (RMS 1)
+  std::map<uint64_t, NoiseChunk> noise;  // by chunk index
+  // White noise by (stream, chunk), kept while the neighbouring chunks still need it.
+  std::map<std::pair<std::string, uint64_t>, std::vector<float>> white;
   // Noise sources' signals by (emitter, chunk): low-passed like room noise, so that the
   // fractional-delay interpolation sees a band-limited signal.
   std::map<std::pair<size_t, uint64_t>, std::vector<float>> source_noise;
 
-  const NoiseChunk& noise_chunk(uint64_t seed, uint32_t rate, uint64_t k) {
+  // Caches are bounded by clearing them; their contents never depend on what was cached.
+  const std::vector<float>& white_chunk(uint64_t seed, const std::string& stream, uint64_t k) {
+    auto key = std::make_pair(stream, k);
+    if (auto it = white.find(key); it != white.end()) return it->second;
+    if (white.size() >= 64) white.clear();
+    Random rng(stream_seed(seed, stream, k));
+    std::vector<float> v(kNoiseChunk);
+    for (float& x : v) x = float(rng.normal());
+    return white.emplace(std::move(key), std::move(v)).first->second;
+  }
+
+  // Chunk k of a stream's white noise, low-passed; the filter reads into chunks k - 1 and
+  // k + 1 (chunk 0's left neighbour is index 2^64 - 1).
+  std::vector<float> filtered_chunk(uint64_t seed, const std::string& stream, uint64_t k,
+                                    const cv::Mat& kernel) {
+    // Copies: fetching a chunk may clear the cache.
+    const std::vector<float> prev = white_chunk(seed, stream, k - 1);
+    const std::vector<float> cur = white_chunk(seed, stream, k);
+    return filter_chunk(prev, cur, white_chunk(seed, stream, k + 1), kernel);
+  }
+
+  const NoiseChunk& noise_chunk(uint64_t seed, uint64_t k) {
     if (auto it = noise.find(k); it != noise.end()) return it->second;
-    if (noise.size() >= 8) noise.clear();  // bounded; contents never depend on what is cached
+    if (noise.size() >= 8) noise.clear();
     NoiseChunk c;
     const auto motor = filtered_chunk(seed, "ego", k, motor_kernel);
     const auto room_l = filtered_chunk(seed, "room-left", k, room_kernel);
     const auto room_r = filtered_chunk(seed, "room-right", k, room_kernel);
-    double harmonic_power = 0.0;
-    for (double a : kFanHarmonics) harmonic_power += a * a / 2;
-    const double hum_scale = ego_amplitude * std::sqrt(0.5 / harmonic_power);
+    // Fan hum and motor noise carry half of the ego-noise power each.
+    const double hum_scale = ego_amplitude * std::sqrt(0.5);
     const double motor_scale = ego_amplitude * std::sqrt(0.5);
     c.left.resize(kNoiseChunk);
     c.right.resize(kNoiseChunk);
     for (uint64_t i = 0; i < kNoiseChunk; ++i) {
       const uint64_t n = k * kNoiseChunk + i;
-      double hum = 0.0;
-      for (size_t h = 0; h < std::size(kFanHarmonics); ++h) {
-        // Exact phase in integers: (h+1) f0 n mod rate cycles.
-        const uint64_t cycles = (uint64_t(h + 1) * kFanHz % rate) * (n % rate) % rate;
-        hum += kFanHarmonics[h] * std::sin(2.0 * kPi * double(cycles) / rate + 0.7 * double(h));
-      }
-      const double ego = hum_scale * hum + motor_scale * motor[i];
+      const double ego = hum_scale * hum[n % hum.size()] + motor_scale * motor[i];
       c.left[i] = float(ego + room_amplitude * room_l[i]);
       c.right[i] = float(kRightEgoGain * ego + room_amplitude * room_r[i]);
     }
@@ -420,12 +435,11 @@ struct MicrophoneRenderer::Impl {
         return fade * std::sqrt(2.0) * std::sin(2.0 * kPi * std::fmod(e.frequency * x / rate, 1.0));
       case SoundSource::Kind::noise: {
         const double fl = std::floor(x);
-        const double f = x - fl;
         const int64_t i = int64_t(fl);
-        const double c[4] = {-f * (f - 1) * (f - 2) / 6, (f + 1) * (f - 1) * (f - 2) / 2,
-                             -(f + 1) * f * (f - 2) / 2, (f + 1) * f * (f - 1) / 6};
+        double w[4];
+        lagrange_weights(x - fl, w);
         double sum = 0.0;
-        for (int k = 0; k < 4; ++k) sum += c[k] * source_noise_at(seed, index, i - 1 + k);
+        for (int k = 0; k < 4; ++k) sum += w[k] * source_noise_at(seed, index, i - 1 + k);
         return fade * sum;
       }
       default: {
@@ -438,6 +452,12 @@ struct MicrophoneRenderer::Impl {
 };
 
 namespace {
+std::string seconds(double t) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g s", t);
+  return text;
+}
+
 Vec3 mouth_of(const Scene& scene, const Person& person, double t) {
   const PersonState s = person_at(scene, person, t);
   return s.head_center + s.head_rotation * Vec3(0.08, 0.0, -0.05);
@@ -474,7 +494,12 @@ MicrophoneRenderer::MicrophoneRenderer(const Scene& scene, std::string mount,
       Emitter::Span s;
       s.begin = u.start * rate;
       s.end = u.end * rate;
-      s.clip = u.wav.empty() ? &bank_.speech(u.text, p.voice) : &bank_.wav(u.wav);
+      try {
+        s.clip = u.wav.empty() ? &bank_.speech(u.text, p.voice) : &bank_.wav(u.wav);
+      } catch (const std::runtime_error& error) {
+        throw std::runtime_error("scene '" + scene_.name + "', person '" + p.id +
+                                 "', utterance at " + seconds(u.start) + ": " + error.what());
+      }
       s.period = double(s.clip->size()) + std::max(0.0, u.gap) * rate;
       e.spans.push_back(s);
     }
@@ -489,8 +514,13 @@ MicrophoneRenderer::MicrophoneRenderer(const Scene& scene, std::string mount,
     e.frequency = src.frequency;
     e.stream = "sound:" + src.id;
     const std::vector<float>* clip = nullptr;
-    if (src.kind == SoundSource::Kind::speech) clip = &bank_.speech(src.text, src.voice);
-    if (src.kind == SoundSource::Kind::wav) clip = &bank_.wav(src.wav);
+    try {
+      if (src.kind == SoundSource::Kind::speech) clip = &bank_.speech(src.text, src.voice);
+      if (src.kind == SoundSource::Kind::wav) clip = &bank_.wav(src.wav);
+    } catch (const std::runtime_error& error) {
+      throw std::runtime_error("scene '" + scene_.name + "', sound '" + src.id + "': " +
+                               error.what());
+    }
     auto intervals = src.active;
     if (intervals.empty())
       intervals.push_back({0.0, std::numeric_limits<double>::infinity()});
@@ -508,6 +538,19 @@ MicrophoneRenderer::MicrophoneRenderer(const Scene& scene, std::string mount,
   if (model_.noise) {
     impl_->ego_amplitude = gain_of(scene_.robot.ego_noise_db);
     impl_->room_amplitude = gain_of(scene_.room_noise_db);
+  }
+  // The hum repeats every rate / gcd(f0, rate) samples; its phase is exact at any index.
+  const uint32_t period = model_.sample_rate / std::gcd(kFanHz, model_.sample_rate);
+  double harmonic_power = 0.0;
+  for (double a : kFanHarmonics) harmonic_power += a * a / 2;
+  impl_->hum.resize(period);
+  for (uint32_t n = 0; n < period; ++n) {
+    double hum = 0.0;
+    for (size_t h = 0; h < std::size(kFanHarmonics); ++h) {
+      const uint64_t cycles = uint64_t(h + 1) * kFanHz * n % model_.sample_rate;
+      hum += kFanHarmonics[h] * std::sin(2.0 * kPi * double(cycles) / rate + 0.7 * double(h));
+    }
+    impl_->hum[n] = hum / std::sqrt(harmonic_power);
   }
   impl_->motor_kernel = unit_power_gaussian(kMotorSigma);
   impl_->room_kernel = unit_power_gaussian(kRoomSigma);
@@ -551,7 +594,7 @@ void MicrophoneRenderer::render(uint64_t first_frame, uint32_t frames, float* in
       right += gain / d_right * im.signal(seed_, model_.sample_rate, e, double(n) - d_right * samples_per_metre);
     }
     if (model_.noise) {
-      const NoiseChunk& c = im.noise_chunk(seed_, model_.sample_rate, n / kNoiseChunk);
+      const NoiseChunk& c = im.noise_chunk(seed_, n / kNoiseChunk);
       left += c.left[n % kNoiseChunk];
       right += c.right[n % kNoiseChunk];
     }

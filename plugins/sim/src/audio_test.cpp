@@ -153,6 +153,30 @@ Spectrum spectrum_of(const std::vector<float>& x, double lo, double hi) {
   return s;
 }
 
+// One second at 16 kHz in a stereo float WAV: 0.5 sin(300 Hz) on the left, 0.1 sin(700 Hz) on
+// the right; returns its path.
+std::string tone_file(const std::string& name) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::path(SACCADE_SIM_TEST_DIR) / "audio";
+  fs::create_directories(dir);
+  const fs::path file = dir / name;
+  const int frames = 16000;
+  std::vector<float> samples(2 * size_t(frames));
+  for (int i = 0; i < frames; ++i) {
+    samples[2 * size_t(i)] = float(0.5 * std::sin(2 * kPi * 300 * i / 16000.0));
+    samples[2 * size_t(i) + 1] = float(0.1 * std::sin(2 * kPi * 700 * i / 16000.0));
+  }
+  SF_INFO info{};
+  info.samplerate = 16000;
+  info.channels = 2;
+  info.format = SF_FORMAT_WAV | SF_FORMAT_FLOAT;
+  SNDFILE* f = sf_open(file.c_str(), SFM_WRITE, &info);
+  REQUIRE(f);
+  REQUIRE(sf_writef_float(f, samples.data(), frames) == frames);
+  sf_close(f);
+  return file.string();
+}
+
 }  // namespace
 
 TEST_CASE("audio: the cross-correlation lag of a speaking person equals the geometric ITD") {
@@ -380,8 +404,20 @@ TEST_CASE("audio: a missing espeak-ng is a clear error; quotes in the text are s
   } catch (const std::runtime_error& e) {
     message = e.what();
   }
+  // An utterance given as a sound file needs no espeak-ng.
+  std::string wav_message;
+  try {
+    Scene scene = empty_scene();
+    scene.people.push_back(speaker(1.0, 0.0));
+    scene.people[0].speech[0].wav = tone_file("utterance.wav");
+    MicrophoneRenderer r(scene, "microphones", model(false), 1);
+  } catch (const std::runtime_error& e) {
+    wav_message = e.what();
+  }
   setenv("PATH", old_path.c_str(), 1);
   CHECK(message.find(expected) != std::string::npos);
+  CHECK(message.find("person 'alice', utterance at 0.1 s") != std::string::npos);
+  CHECK(wav_message.empty());
 
   // Quotes and shell characters reach espeak-ng as one argument, not through a shell.
   SoundBank ok(kRate);
@@ -401,37 +437,26 @@ TEST_CASE("audio: a missing espeak-ng is a clear error; quotes in the text are s
 }
 
 TEST_CASE("audio: sound files are mixed to mono, resampled and normalized") {
-  namespace fs = std::filesystem;
-  const fs::path dir = fs::path(SACCADE_SIM_TEST_DIR) / "audio";
-  fs::create_directories(dir);
-  const fs::path file = dir / "stereo16k.wav";
-  const int frames = 16000;  // one second
-  std::vector<float> samples(2 * size_t(frames));
-  for (int i = 0; i < frames; ++i) {
-    samples[2 * size_t(i)] = float(0.5 * std::sin(2 * kPi * 300 * i / 16000.0));
-    samples[2 * size_t(i) + 1] = float(0.1 * std::sin(2 * kPi * 300 * i / 16000.0));
-  }
-  SF_INFO info{};
-  info.samplerate = 16000;
-  info.channels = 2;
-  info.format = SF_FORMAT_WAV | SF_FORMAT_FLOAT;
-  SNDFILE* f = sf_open(file.c_str(), SFM_WRITE, &info);
-  REQUIRE(f);
-  REQUIRE(sf_writef_float(f, samples.data(), frames) == frames);
-  sf_close(f);
-
+  const std::string file = tone_file("stereo16k.wav");
   SoundBank bank(kRate);
-  const auto& clip = bank.wav(file.string());
+  const auto& clip = bank.wav(file);
   CHECK(std::abs(double(clip.size()) - kRate) <= 2);
   CHECK(rms(clip, 1000, kRate - 1000) == doctest::Approx(1.0).epsilon(0.01));
-  // Still a 300 Hz sine: one period is 147 samples at 44.1 kHz.
-  CHECK(std::abs(clip[20000 + 147] - clip[20000]) < 0.01);
+  // The mean of the channels, 0.25 sin(300 Hz) + 0.05 sin(700 Hz), scaled to RMS 1, at 44.1 kHz.
+  const double scale = 1.0 / std::sqrt((0.25 * 0.25 + 0.05 * 0.05) / 2);
+  double worst = 0.0;
+  for (size_t i = 1000; i < kRate - 1000; i += 7) {
+    const double t = double(i) / kRate;
+    const double expected = scale * (0.25 * std::sin(2 * kPi * 300 * t) + 0.05 * std::sin(2 * kPi * 700 * t));
+    worst = std::max(worst, std::abs(clip[i] - expected));
+  }
+  CHECK(worst < 0.01);
 
   try {
-    bank.wav((dir / "none.wav").string());
+    bank.wav(file + ".none.wav");
     FAIL("expected an error");
   } catch (const std::runtime_error& e) {
-    CHECK(std::string(e.what()).find("none.wav': cannot read it as a sound file") !=
+    CHECK(std::string(e.what()).find(".none.wav': cannot read it as a sound file") !=
           std::string::npos);
   }
 }
