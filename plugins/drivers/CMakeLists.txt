@@ -1,0 +1,42 @@
+# saccade_drivers: the sensor drivers (Xtion, Bumblebee, SICK 3D scanner, pan-tilt camera), each
+# with a `sim` backend (the scene simulator, saccade_sim, linked statically) and a `file`
+# backend (recordings: videos, image folders, 16-bit depth PNGs, WAV, PCD, JSON lines). The
+# SICK's PCD files are read by a small reader in sick3d.cpp rather than PCL, to keep PCL's
+# headers and its VTK dependency out of this library (saccade_io_pcl holds the PCL nodes).
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio calib3d)
+
+set(SACCADE_DRIVER_NODES xtion bumblebee sick3d pantilt)
+set(_driver_sources plugin.cpp)
+foreach(node ${SACCADE_DRIVER_NODES})
+  list(APPEND _driver_sources ${node}.cpp)
+endforeach()
+saccade_add_plugin(NAME saccade_drivers SOURCES ${_driver_sources}
+  LIBRARIES saccade_sim opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio
+    opencv_calib3d PkgConfig::SNDFILE nlohmann_json::nlohmann_json)
+set_property(GLOBAL APPEND PROPERTY SACCADE_FIRST_PARTY_PLUGINS saccade_drivers)
+
+if(BUILD_TESTING)
+  file(GLOB _driver_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+  add_executable(saccade_drivers_tests ${CMAKE_SOURCE_DIR}/tests/doctest_main.cpp ${_driver_tests})
+  target_include_directories(saccade_drivers_tests PRIVATE ${CMAKE_SOURCE_DIR}/plugins/io)
+  target_link_libraries(saccade_drivers_tests PRIVATE saccade_core saccade_sim doctest::doctest
+    opencv_core opencv_imgproc opencv_imgcodecs opencv_calib3d PkgConfig::SNDFILE
+    nlohmann_json::nlohmann_json)
+  # The round trip runs `saccade run` with the file writers of saccade_io (and saccade_io_pcl,
+  # defined after this folder: checked once every folder is read).
+  add_dependencies(saccade_drivers_tests saccade_drivers saccade saccade_io)
+  function(_saccade_drivers_tests_pcl)
+    if(TARGET saccade_io_pcl)
+      add_dependencies(saccade_drivers_tests saccade_io_pcl)
+    endif()
+  endfunction()
+  cmake_language(DEFER DIRECTORY ${CMAKE_SOURCE_DIR} CALL _saccade_drivers_tests_pcl)
+  target_compile_definitions(saccade_drivers_tests PRIVATE
+    SACCADE_IO_PLUGIN="$<TARGET_FILE:saccade_drivers>"
+    SACCADE_IO_TEST_DIR="${CMAKE_CURRENT_BINARY_DIR}/test-files"
+    SACCADE_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+    SACCADE_CLI="$<TARGET_FILE:saccade>"
+    SACCADE_HAVE_PCL_IO=$<BOOL:$<TARGET_EXISTS:saccade_io_pcl>>)
+  add_test(NAME drivers COMMAND saccade_drivers_tests)
+  set_tests_properties(drivers PROPERTIES TIMEOUT 900)
+endif()
