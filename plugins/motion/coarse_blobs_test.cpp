@@ -232,21 +232,12 @@ TEST_CASE("coarse_blobs: time per call (informative, not asserted)") {
       cv::Mat g1 = random_mat(size.height, size.width, CV_32FC1, 1) * 255.0;
       cv::Mat g2 = random_mat(size.height, size.width, CV_32FC1, 2) * 255.0;
       cv::Mat d = random_mat(size.height, size.width, CV_32FC1, 3) * 5.0;
-      for (int i = 0; i < 10; ++i) f.run(i % 2 ? g1 : g2, d);
-      const int n = 50;
-      double us = 0;
-      for (int i = 0; i < n; ++i) {
-        // Packets are built outside the timed call.
-        std::vector<std::vector<PacketRef>> in = {
-            {h.image(i % 2 ? g1 : g2, SACCADE_PIXEL_GRAY32F)}, {h.image(d, SACCADE_PIXEL_DEPTH32F)},
-            {}};
-        const auto t0 = std::chrono::steady_clock::now();
-        node->process(in, 0);
-        us += std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0)
-                  .count();
-      }
-      MESSAGE(std::string(interpolation) << " " << size.width << "x" << size.height << ": "
-                                         << us / n << " us per call");
+      const std::vector<std::vector<PacketRef>> in[2] = {
+          {{h.image(g1, SACCADE_PIXEL_GRAY32F)}, {h.image(d, SACCADE_PIXEL_DEPTH32F)}, {}},
+          {{h.image(g2, SACCADE_PIXEL_GRAY32F)}, {h.image(d, SACCADE_PIXEL_DEPTH32F)}, {}}};
+      const double us = cpu_us_per_call([&](int i) { node->process(in[i % 2], 0); });
+      MESSAGE(std::string(interpolation) << " " << size.width << "x" << size.height << ": " << us
+                                         << " us per call");
     }
   }
 }

@@ -160,14 +160,9 @@ TEST_CASE("mean_abs_diff: time per call (informative, not asserted)") {
       a.convertTo(a, type);
       b.convertTo(b, type);
       PacketRef pa = h.image(a, format), pb = h.image(b, format);
-      for (int i = 0; i < 10; ++i) h.run(*node, i % 2 ? pa : pb);
-      const int n = 100;
-      const auto t0 = std::chrono::steady_clock::now();
-      for (int i = 0; i < n; ++i) h.run(*node, i % 2 ? pa : pb);
-      const double us = std::chrono::duration<double, std::micro>(
-                            std::chrono::steady_clock::now() - t0).count();
+      const double us = cpu_us_per_call([&](int i) { h.run(*node, i % 2 ? pa : pb); });
       MESSAGE(std::string(type == CV_8UC1 ? "GRAY8 " : "GRAY32F ")
-              << size.width << "x" << size.height << ": " << us / n << " us per call");
+              << size.width << "x" << size.height << ": " << us << " us per call");
     }
   }
 }

@@ -11,6 +11,7 @@
 #include <doctest/doctest.h>
 
 #include <cstring>
+#include <ctime>
 #include <map>
 #include <memory>
 #include <random>
@@ -90,6 +91,25 @@ inline double correlation(const cv::Mat& a, const cv::Mat& b) {
   cv::meanStdDev(db, mb, sb);
   const double cov = cv::mean((da - ma[0]).mul(db - mb[0]))[0];
   return cov / (sa[0] * sb[0]);
+}
+
+// Microseconds of this thread's CPU time per call of `f`, OpenCV on one thread (the runner's
+// setting), after a warm-up. CPU time rather than wall time: shared machines are noisy.
+template <class F>
+double cpu_us_per_call(F&& f, int calls = 100) {
+  const int threads = cv::getNumThreads();
+  cv::setNumThreads(1);
+  for (int i = 0; i < 10; ++i) f(i);
+  auto now = [] {
+    timespec t{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+    return double(t.tv_sec) * 1e6 + double(t.tv_nsec) * 1e-3;
+  };
+  const double t0 = now();
+  for (int i = 0; i < calls; ++i) f(i);
+  const double us = (now() - t0) / calls;
+  cv::setNumThreads(threads);
+  return us;
 }
 
 // A copy of an image packet as a tightly packed cv::Mat.

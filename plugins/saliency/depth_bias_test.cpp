@@ -132,14 +132,9 @@ TEST_CASE("depth_bias: time per call (informative, not asserted)") {
     for (const cv::Size size : {cv::Size(64, 64), cv::Size(640, 480)}) {
       PacketRef in = h.image(random_mat(size.height, size.width, CV_16UC1, 2),
                              SACCADE_PIXEL_DEPTH16);
-      for (int i = 0; i < 10; ++i) h.run(*node, in);
-      const int n = 100;
-      const auto t0 = std::chrono::steady_clock::now();
-      for (int i = 0; i < n; ++i) h.run(*node, in);
-      const double us = std::chrono::duration<double, std::micro>(
-                            std::chrono::steady_clock::now() - t0).count();
+      const double us = cpu_us_per_call([&](int) { h.run(*node, in); });
       MESSAGE("DEPTH16 " << size.width << "x" << size.height << ", "
-                         << std::string(interpolation) << ": " << us / n << " us per call");
+                         << std::string(interpolation) << ": " << us << " us per call");
     }
   }
 }

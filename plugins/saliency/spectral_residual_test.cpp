@@ -230,12 +230,7 @@ TEST_CASE("spectral_residual: time per call (informative, not asserted)") {
   cv::resize(vga, small, cv::Size(64, 64));
   for (const cv::Mat* img : {&small, &vga}) {
     PacketRef in = h.image(*img, SACCADE_PIXEL_GRAY8);
-    for (int i = 0; i < 20; ++i) h.run(*node, in);
-    const int n = 200;
-    const auto t0 = std::chrono::steady_clock::now();
-    for (int i = 0; i < n; ++i) h.run(*node, in);
-    const double us =
-        std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
-    MESSAGE("GRAY8 " << img->cols << "x" << img->rows << ": " << us / n << " us per call");
+    const double us = cpu_us_per_call([&](int) { h.run(*node, in); });
+    MESSAGE("GRAY8 " << img->cols << "x" << img->rows << ": " << us << " us per call");
   }
 }
