@@ -124,7 +124,9 @@ class Reader {
 
   // Checks that `n` is a map whose keys are all in `allowed` (and none repeats).
   void keys(const YAML::Node& n, const std::string& what, const std::vector<std::string>& allowed) const {
-    if (!n.IsMap()) fail(n, what + ": expected a map, got " + type_name(n));
+    if (!n.IsMap())
+      fail(n, what + ": expected a map with keys from " + join(allowed) + ", got " + type_name(n) +
+                  (n.IsScalar() ? " '" + n.Scalar() + "'" : ""));
     std::set<std::string> seen;
     for (const auto& entry : n) {
       const YAML::Node key = entry.first;
@@ -640,11 +642,14 @@ YAML::Node parse_yaml(const std::string& yaml, const std::string& file) {
 
 std::string read_text(const fs::path& path, const std::string& context) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw SceneError(context + "cannot read scene file '" + path.string() + "'");
+  if (!in) throw SceneError(context + path.string() + ": cannot read the scene file (missing or unreadable)");
   std::ostringstream s;
   s << in.rdbuf();
   return s.str();
 }
+
+void read_root(const YAML::Node& root, const Reader& reader, std::vector<std::string>& chain,
+               Draft& draft);
 
 // Parses one file (and, first, its base chain) into `draft`; `chain` holds the files being
 // read, to refuse a base that includes itself.
@@ -652,6 +657,16 @@ void read_into(const std::string& yaml, const std::string& file, const fs::path&
                std::vector<std::string>& chain, Draft& draft) {
   const YAML::Node root = parse_yaml(yaml, file);
   const Reader reader(file, base_dir);
+  try {
+    read_root(root, reader, chain, draft);
+  } catch (const YAML::Exception& e) {  // a subscript the checks above did not foresee
+    throw SceneError(location(file, e.mark) + ": " + e.msg);
+  }
+}
+
+void read_root(const YAML::Node& root, const Reader& reader, std::vector<std::string>& chain,
+               Draft& draft) {
+  const std::string& file = reader.file();
   if (root.IsNull()) throw SceneError(file + ":1:1: the scene file is empty");
   reader.keys(root, "scene", kTopKeys);
   if (const YAML::Node base = root["base"]) {

@@ -125,6 +125,8 @@ TEST_CASE("scene errors name the file, line and column of the mistake") {
       // A misspelt enumeration value.
       {kRobot + "furniture:\n  - {shape: cylindre, center: [0, 0], size: [1, 1, 1]}\n", "s.yaml:4:13: ",
        "'cylindre' is not one of box, cylinder (did you mean 'cylinder'?)"},
+      // A scalar where a map belongs.
+      {kRobot + "people:\n  - 5\n", "s.yaml:4:5: ", "people[0]: expected a map with keys from id, height"},
       // YAML syntax error.
       {kRobot + "rooms: [\n", "s.yaml:4:1: ", ""},
   };
@@ -290,6 +292,13 @@ TEST_CASE("relative paths resolve against the scene file's folder; base files in
   CHECK(added.duration == 30);
   REQUIRE(added.solids.size() == 3 + 4);
   CHECK(added.solids[2].id == "table");
+
+  try {
+    sim::load_scene((dir / "absent.yaml").string());
+    FAIL("a missing scene file loaded");
+  } catch (const sim::SceneError& e) {
+    CHECK(std::string(e.what()).find("absent.yaml: cannot read the scene file") != std::string::npos);
+  }
 
   const std::string loop_error = [&] {
     try {
