@@ -5,7 +5,6 @@
 
 #include <opencv2/imgproc.hpp>
 
-#include <chrono>
 #include <cmath>
 
 using namespace saccade::test;
@@ -227,7 +226,6 @@ TEST_CASE("coarse_blobs: time per call (informative, not asserted)") {
   Harness h(SACCADE_MOTION_PLUGIN);
   for (const char* interpolation : {"area", "linear"}) {
     auto node = h.make(kId, {{"interpolation", interpolation}});
-    Frames f{h, *node};
     for (const cv::Size size : {cv::Size(64, 64), cv::Size(640, 480)}) {
       cv::Mat g1 = random_mat(size.height, size.width, CV_32FC1, 1) * 255.0;
       cv::Mat g2 = random_mat(size.height, size.width, CV_32FC1, 2) * 255.0;

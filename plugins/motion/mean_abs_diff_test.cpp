@@ -5,7 +5,6 @@
 
 #include <opencv2/imgproc.hpp>
 
-#include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>

@@ -10,7 +10,6 @@
 #include <opencv2/saliency.hpp>
 #endif
 
-#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
