@@ -14,7 +14,8 @@
 // rectified), R T (right camera from left: identity, (−0.12, 0, 0) m), R1 R2 P1 P2 Q (as
 // cv::stereoRectify gives them with CALIB_ZERO_DISPARITY) — plus image_width, image_height.
 // The sim backend writes it at create when the param is given (creating its folder); the file
-// backend reads it when given (M1 gives the intrinsics; without it the model above is used).
+// backend reads it when given (M1 and the image size give the intrinsics; without it the
+// model above at `resolution`, scaled to the images read).
 // Params:
 //   backend      sim|file|device (default sim)
 //   scene, seed, fps (30), mount ("bumblebee"), noise, loop, start, end: the sim backend's
@@ -157,6 +158,7 @@ class Bumblebee : public Node {
       if (!calibration.empty()) {
         const sim::PinholeCamera c = read_calibration(calibration);
         camera_.fx = c.fx, camera_.fy = c.fy, camera_.cx = c.cx, camera_.cy = c.cy;
+        if (c.width > 0 && c.height > 0) camera_.width = c.width, camera_.height = c.height;
       }
       open_files(p);
     }
