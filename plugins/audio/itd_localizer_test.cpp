@@ -220,3 +220,18 @@ TEST_CASE("itd_localizer: mono input and equal channel params are refused with a
   CHECK(contains(h.create_error(kId, {{"left_channel", "1"}, {"right_channel", "1"}}),
                  "'left_channel' and 'right_channel' are both 1"));
 }
+
+TEST_CASE("itd_localizer: deterministic: two instances give identical bytes, call after call") {
+  Harness h;
+  auto a = h.make(kId), b = h.make(kId);
+  for (double delay : {3.3, -8.1, 0.6}) {
+    const auto sound = delayed_noise(delay);
+    const Result ra = localize(h, *a, sound), rb = localize(h, *b, sound);
+    CHECK(std::memcmp(&ra, &rb, 3 * sizeof(float)) == 0);
+    CHECK(cv::norm(ra.bias, rb.bias, cv::NORM_INF) == 0);
+    // And a second pass over the same input gives the same again (no state across calls).
+    const Result again = localize(h, *a, sound);
+    CHECK(again.azimuth_deg == ra.azimuth_deg);
+    CHECK(again.confidence == ra.confidence);
+  }
+}
