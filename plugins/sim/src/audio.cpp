@@ -49,6 +49,7 @@ constexpr uint32_t kEspeakRate = 22050;
 constexpr uint32_t kGeometryStep = 32;     // samples between distance evaluations
 constexpr uint64_t kNoiseChunk = 4096;     // samples per noise chunk
 constexpr double kMinDistance = 0.05;      // metres: no source is closer to a microphone
+constexpr double kMaxDistance = 600.0;     // metres: nor farther (bounds the delay to < 2 s)
 constexpr double kFadeSeconds = 0.005;     // fade at the hard end of an interval (no click)
 constexpr double kSoundGap = 0.3;          // seconds between repetitions of a source's clip
 constexpr uint32_t kFanHz = 120;           // ego-noise hum fundamental (an integer: exact phase)
@@ -561,9 +562,21 @@ void MicrophoneRenderer::render(uint64_t first_frame, uint32_t frames, float* in
   const double rate = model_.sample_rate;
   const double samples_per_metre = rate / model_.speed_of_sound;
   Impl& im = *impl_;
-  const size_t count = im.emitters.size();
 
-  // Distances (left, right) per emitter at the geometry grid points covering the block.
+  // Emitters silent over the emission times this block can hear are skipped: their terms
+  // would be exactly +0.0, so skipping them changes no bit of the sum.
+  const double earliest = double(first_frame) - kMaxDistance * samples_per_metre - 4.0;
+  const double latest = double(first_frame + frames);
+  std::vector<size_t> audible;
+  for (size_t e = 0; e < im.emitters.size(); ++e)
+    for (const Emitter::Span& s : im.emitters[e].spans)
+      if (s.begin < latest && s.end > earliest) {
+        audible.push_back(e);
+        break;
+      }
+  const size_t count = audible.size();
+
+  // Distances (left, right) per audible emitter at the geometry grid points covering the block.
   const uint64_t g0 = first_frame / kGeometryStep;
   const uint64_t g1 = (first_frame + frames - 1) / kGeometryStep + 1;
   std::vector<double> dl((g1 - g0 + 1) * count), dr((g1 - g0 + 1) * count);
@@ -572,11 +585,11 @@ void MicrophoneRenderer::render(uint64_t first_frame, uint32_t frames, float* in
     const Iso3 mount = mount_pose(scene_, mount_, t);
     const Vec3 left = mount * Vec3(0.0, 0.5 * model_.spacing, 0.0);
     const Vec3 right = mount * Vec3(0.0, -0.5 * model_.spacing, 0.0);
-    for (size_t e = 0; e < count; ++e) {
-      const Emitter& em = im.emitters[e];
+    for (size_t k = 0; k < count; ++k) {
+      const Emitter& em = im.emitters[audible[k]];
       const Vec3 p = em.person ? mouth_of(scene_, *em.person, t) : em.position;
-      dl[(g - g0) * count + e] = std::max(kMinDistance, (p - left).norm());
-      dr[(g - g0) * count + e] = std::max(kMinDistance, (p - right).norm());
+      dl[(g - g0) * count + k] = std::clamp((p - left).norm(), kMinDistance, kMaxDistance);
+      dr[(g - g0) * count + k] = std::clamp((p - right).norm(), kMinDistance, kMaxDistance);
     }
   }
 
@@ -586,12 +599,15 @@ void MicrophoneRenderer::render(uint64_t first_frame, uint32_t frames, float* in
     const double f = double(n - g * kGeometryStep) / kGeometryStep;
     const size_t row = size_t(g - g0) * count;
     double left = 0.0, right = 0.0;
-    for (size_t e = 0; e < count; ++e) {
-      const double d_left = dl[row + e] + f * (dl[row + count + e] - dl[row + e]);
-      const double d_right = dr[row + e] + f * (dr[row + count + e] - dr[row + e]);
+    for (size_t k = 0; k < count; ++k) {
+      const size_t e = audible[k];
+      const double d_left = dl[row + k] + f * (dl[row + count + k] - dl[row + k]);
+      const double d_right = dr[row + k] + f * (dr[row + count + k] - dr[row + k]);
       const double gain = im.emitters[e].gain;
-      left += gain / d_left * im.signal(seed_, model_.sample_rate, e, double(n) - d_left * samples_per_metre);
-      right += gain / d_right * im.signal(seed_, model_.sample_rate, e, double(n) - d_right * samples_per_metre);
+      left += gain / d_left *
+              im.signal(seed_, model_.sample_rate, e, double(n) - d_left * samples_per_metre);
+      right += gain / d_right *
+               im.signal(seed_, model_.sample_rate, e, double(n) - d_right * samples_per_metre);
     }
     if (model_.noise) {
       const NoiseChunk& c = im.noise_chunk(seed_, n / kNoiseChunk);
@@ -617,8 +633,9 @@ std::vector<MicrophoneRenderer::Arrival> MicrophoneRenderer::arrivals(double t) 
     a.id = e.id;
     a.azimuth = std::atan2(local.y(), local.x());
     a.distance = local.norm();
-    a.itd = (std::max(kMinDistance, (p - left).norm()) -
-             std::max(kMinDistance, (p - right).norm())) / model_.speed_of_sound;
+    a.itd = (std::clamp((p - left).norm(), kMinDistance, kMaxDistance) -
+             std::clamp((p - right).norm(), kMinDistance, kMaxDistance)) /
+            model_.speed_of_sound;
     out.push_back(std::move(a));
   }
   return out;
