@@ -132,3 +132,36 @@ TEST_CASE("round trip: a recorded SICK scan replays through the PCD file backend
     CHECK(text_of(played[i][3]) == text_of(simulated[i][3]));
   }
 }
+
+TEST_CASE("round trip: a recorded Bumblebee pair replays through the image-folder backend") {
+  const fs::path out = scratch_dir("roundtrip_bumblebee");
+  const fs::path rec = out / "recording" / "bumblebee";
+  saccade_run({"run", (kExamples / "sim_record_bumblebee.yaml").string(), "--out", out.string(),
+               "--quiet", "--set", "stereo.end=0.2", "--set",
+               "stereo.calibration=" + (rec / "stereo.yml").string()},
+              out / "record.log");
+  REQUIRE(count_files(rec / "left", ".png") == 6);
+  REQUIRE(count_files(rec / "right", ".png") == 6);
+  Harness h;
+  auto replay = h.make("saccade.drivers.bumblebee",
+                       {{"backend", "file"},
+                        {"left", (rec / "left").string()},
+                        {"right", (rec / "right").string()},
+                        {"truth", (rec / "truth.jsonl").string()},
+                        {"calibration", (rec / "stereo.yml").string()}});
+  auto fresh = h.make("saccade.drivers.bumblebee",
+                      {{"scene", (kScenes / "approach.yaml").string()},
+                       {"resolution", "320x240"}, {"end", "0.2"}});
+  const auto played = run_all(*replay), simulated = run_all(*fresh);
+  REQUIRE(played.size() == 6);
+  REQUIRE(simulated.size() == 6);
+  for (size_t i = 0; i < played.size(); ++i) {
+    CAPTURE(i);
+    for (size_t port = 0; port < 4; ++port)
+      CHECK(played[i][port]->timestamp_ns == simulated[i][port]->timestamp_ns);
+    CHECK(image_bytes(played[i][0]) == image_bytes(simulated[i][0]));
+    CHECK(image_bytes(played[i][1]) == image_bytes(simulated[i][1]));
+    CHECK(played[i][0].image()->intrinsics.fx == simulated[i][0].image()->intrinsics.fx);
+    CHECK(text_of(played[i][2]) == text_of(simulated[i][2]));
+  }
+}
