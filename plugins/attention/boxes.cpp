@@ -6,7 +6,7 @@
 //        boxes are scaled to) → out `objects` (one per area, best first).
 // Steps: threshold t = fraction · (largest finite value of the map); pixels with value ≥ t
 // (and > 0, so that a zero background never forms an area) form the mask; connected
-// components of the mask (cv::connectedComponentsWithStats); components smaller than
+// components of the mask (cv::connectedComponents); components smaller than
 // `min_area` map pixels are dropped; each remaining one gives an object with
 //   box    its bounding box in map pixels [x, y, w, h] scaled by (W / map width, H / map height)
 //          to the output size W×H: the `image` input's size, else `width`×`height`, else the
@@ -119,6 +119,8 @@ class Boxes : public Node {
       throw std::invalid_argument("params 'width' = " + std::to_string(width_) +
                                   " and 'height' = " + std::to_string(height_) +
                                   ": give both or neither");
+    areas_.reserve(256);
+    order_.reserve(256);
   }
 
   void process(Context& ctx) {
@@ -148,12 +150,12 @@ class Boxes : public Node {
       auto& o = *reinterpret_cast<saccade_object_t*>(base + rank * out->item_size);
       o.id = static_cast<int64_t>(rank);
       std::memcpy(o.label, label_.c_str(), label_.size() + 1);
-      o.score = static_cast<float>(a.sum / a.area);
+      o.score = static_cast<float>(a.sum / double(a.area));
       o.flags = SACCADE_OBJECT_HAS_BOX;
-      o.box[0] = static_cast<float>(a.x * sx);
-      o.box[1] = static_cast<float>(a.y * sy);
-      o.box[2] = static_cast<float>(a.w * sx);
-      o.box[3] = static_cast<float>(a.h * sy);
+      o.box[0] = static_cast<float>(a.x0 * sx);
+      o.box[1] = static_cast<float>(a.y0 * sy);
+      o.box[2] = static_cast<float>((a.x1 - a.x0 + 1) * sx);
+      o.box[3] = static_cast<float>((a.y1 - a.y0 + 1) * sy);
       o.attribute_count = 0;
       set_attribute(o, "area", static_cast<float>(a.area));
       set_attribute(o, "peak", a.peak);
@@ -163,46 +165,49 @@ class Boxes : public Node {
 
  private:
   struct Area {
-    int x, y, w, h;
+    int x0, y0, x1, y1;  // inclusive pixel bounds
     int64_t area;
     double sum;
     float peak;
   };
 
   // Fills areas_ (one per component, index = label − 1) and order_ (kept ones, best first).
+  // The mask and the per-component statistics are one hand-written pass each:
+  // cv::connectedComponentsWithStats costs several times cv::connectedComponents on small maps,
+  // and the mean and peak need a pass over the labels anyway.
   void find_areas(const cv::Mat& map) {
     areas_.clear();
     order_.clear();
-    double hi = 0;
+    float hi = 0;
     for (int y = 0; y < map.rows; ++y) {
       const float* s = map.ptr<float>(y);
       for (int x = 0; x < map.cols; ++x)
         if (std::isfinite(s[x]) && s[x] > hi) hi = s[x];
     }
     if (!(hi > 0)) return;
-    const double t = fraction_ * hi;
-    // NaN compares false, so it never enters the mask.
-    if (t > 0) {
-      cv::compare(map, t, mask_, cv::CMP_GE);
-    } else {
-      cv::compare(map, 0.0, mask_, cv::CMP_GT);
+    // v ≥ t, and v > 0 when t = 0; NaN compares false and +Inf is excluded.
+    const float t = std::max(static_cast<float>(fraction_ * hi),
+                             std::numeric_limits<float>::denorm_min());
+    const float finite_max = std::numeric_limits<float>::max();
+    mask_.create(map.size(), CV_8U);
+    for (int y = 0; y < map.rows; ++y) {
+      const float* s = map.ptr<float>(y);
+      uint8_t* m = mask_.ptr<uint8_t>(y);
+      for (int x = 0; x < map.cols; ++x) m[x] = (s[x] >= t && s[x] <= finite_max) ? 255 : 0;
     }
-    // +Inf would pass the comparison: keep only finite pixels.
-    cv::compare(map, std::numeric_limits<float>::max(), finite_, cv::CMP_LE);
-    cv::bitwise_and(mask_, finite_, mask_);
-    const int n = cv::connectedComponentsWithStats(mask_, labels_, stats_, centroids_,
-                                                   connectivity_, CV_32S);
-    for (int k = 1; k < n; ++k) {
-      const int* s = stats_.ptr<int>(k);
-      areas_.push_back(Area{s[cv::CC_STAT_LEFT], s[cv::CC_STAT_TOP], s[cv::CC_STAT_WIDTH],
-                            s[cv::CC_STAT_HEIGHT], s[cv::CC_STAT_AREA], 0.0, 0.0f});
-    }
+    const int n = cv::connectedComponents(mask_, labels_, connectivity_, CV_32S);
+    areas_.assign(size_t(std::max(n - 1, 0)), Area{map.cols, map.rows, -1, -1, 0, 0.0, 0.0f});
     for (int y = 0; y < map.rows; ++y) {
       const float* s = map.ptr<float>(y);
       const int* l = labels_.ptr<int>(y);
       for (int x = 0; x < map.cols; ++x) {
         if (l[x] == 0) continue;
         Area& a = areas_[size_t(l[x] - 1)];
+        a.x0 = std::min(a.x0, x);
+        a.y0 = std::min(a.y0, y);
+        a.x1 = std::max(a.x1, x);
+        a.y1 = std::max(a.y1, y);
+        ++a.area;
         a.sum += s[x];
         a.peak = std::max(a.peak, s[x]);
       }
@@ -212,11 +217,11 @@ class Boxes : public Node {
     std::sort(order_.begin(), order_.end(), [this](size_t i, size_t j) {
       const Area& a = areas_[i];
       const Area& b = areas_[j];
-      const double ma = a.sum / a.area, mb = b.sum / b.area;
+      const double ma = a.sum / double(a.area), mb = b.sum / double(b.area);
       if (ma != mb) return ma > mb;
       if (a.area != b.area) return a.area > b.area;
-      if (a.y != b.y) return a.y < b.y;
-      if (a.x != b.x) return a.x < b.x;
+      if (a.y0 != b.y0) return a.y0 < b.y0;
+      if (a.x0 != b.x0) return a.x0 < b.x0;
       return i < j;
     });
   }
@@ -227,7 +232,7 @@ class Boxes : public Node {
   int64_t max_boxes_, width_, height_;
   std::string label_;
   // Reused across calls.
-  cv::Mat mask_, finite_, labels_, stats_, centroids_;
+  cv::Mat mask_, labels_;
   std::vector<Area> areas_;
   std::vector<size_t> order_;
   size_t capacity_ = 0;

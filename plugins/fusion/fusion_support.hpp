@@ -1,6 +1,9 @@
 // Shared steps of the fusion nodes: turning an input map into a clean float map of the output's
 // size (non-finite values → 0, resized), telling whether it carries anything (the paper skips
-// all-zero biases), and normalizing a map to [0, 1].
+// all-zero biases), combining two maps and normalizing the result to [0, 1].
+// The per-pixel steps are hand-written loops that find the range while they write: with
+// OpenCV each step would be three passes (operation, cv::minMaxLoc, scaling), and on 64×64 maps
+// the passes and calls cost more than the arithmetic.
 #pragma once
 
 #include <saccade/opencv.hpp>
@@ -11,6 +14,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -31,61 +35,106 @@ inline int interpolation_of(int64_t index) {
   return flags[index];
 }
 
-// Copies `in` into `clean` (CV_32F, same size) with NaN and ±Inf replaced by 0, and returns
-// whether any value is non-zero. Hand-written: cv::patchNaNs leaves Inf and works in place
-// only, and the input packet is read-only.
-inline bool copy_finite(const ImageView& in, cv::Mat& clean) {
-  clean.create(static_cast<int>(in.height()), static_cast<int>(in.width()), CV_32F);
-  bool nonzero = false;
+// Smallest and largest value of a map.
+struct Range {
+  float lo = std::numeric_limits<float>::infinity();
+  float hi = -std::numeric_limits<float>::infinity();
+  void add(float v) {
+    lo = std::min(lo, v);
+    hi = std::max(hi, v);
+  }
+  bool nonzero() const { return lo != 0.0f || hi != 0.0f; }
+};
+
+inline Range range_of(const cv::Mat& m) {
+  Range r;
+  for (int y = 0; y < m.rows; ++y) {
+    const float* p = m.ptr<float>(y);
+    for (int x = 0; x < m.cols; ++x) r.add(p[x]);
+  }
+  return r;
+}
+
+// Copies `in` into `out` (CV_32F, same size) with NaN and ±Inf replaced by 0.
+inline Range copy_finite(const ImageView& in, cv::Mat& out) {
+  out.create(static_cast<int>(in.height()), static_cast<int>(in.width()), CV_32F);
+  Range r;
   for (uint32_t y = 0; y < in.height(); ++y) {
     const float* s = in.row<float>(y);
-    float* d = clean.ptr<float>(static_cast<int>(y));
+    float* d = out.ptr<float>(static_cast<int>(y));
     for (uint32_t x = 0; x < in.width(); ++x) {
       const float v = std::isfinite(s[x]) ? s[x] : 0.0f;
       d[x] = v;
-      nonzero = nonzero || v != 0.0f;
+      r.add(v);
     }
   }
-  return nonzero;
+  return r;
 }
 
-// Rescales `m` (CV_32F) in place to [0, 1]. max: negative values are clipped to 0, then the
-// map is divided by its maximum (0 stays 0, the absence of information). minmax: the smallest
-// value becomes 0 and the largest 1. A map with nothing to scale (max ≤ 0, or flat in minmax
-// mode) becomes all zeros.
-inline void normalize_map(cv::Mat& m, Normalization mode) {
-  double lo = 0, hi = 0;
-  if (mode == Normalization::max) {
-    cv::threshold(m, m, 0.0, 0.0, cv::THRESH_TOZERO);
-    cv::minMaxLoc(m, nullptr, &hi);
-    if (hi > 0) {
-      m.convertTo(m, CV_32F, 1.0 / hi);
-    } else {
-      m.setTo(0.0f);
-    }
-    return;
-  }
-  cv::minMaxLoc(m, &lo, &hi);
-  if (hi > lo) {
-    m.convertTo(m, CV_32F, 1.0 / (hi - lo), -lo / (hi - lo));
-    cv::min(m, 1.0, m);  // rounding of the affine map may overshoot by an ulp
-  } else {
+// Rescales `m` in place to [0, 1], given its range. max: negative values are clipped to 0,
+// then the map is divided by its maximum (0 stays 0, the absence of information). minmax: the
+// smallest value becomes 0 and the largest 1. Returns false (and leaves all zeros) when there
+// is nothing to scale: max ≤ 0, or a flat map in minmax mode.
+inline bool rescale(cv::Mat& m, Range r, Normalization mode) {
+  const bool by_max = mode == Normalization::max;
+  const float offset = by_max ? 0.0f : r.lo;
+  const float span = by_max ? r.hi : r.hi - r.lo;
+  if (!(span > 0)) {
     m.setTo(0.0f);
+    return false;
   }
+  const float k = 1.0f / span;
+  for (int y = 0; y < m.rows; ++y) {
+    float* p = m.ptr<float>(y);
+    // Clamped: clips negatives in max mode and an ulp of rounding overshoot in both.
+    for (int x = 0; x < m.cols; ++x) p[x] = std::clamp((p[x] - offset) * k, 0.0f, 1.0f);
+  }
+  return true;
 }
 
-// A clean map of `size` from input `in`, into `out` (through `scratch` when resizing), or false
-// if the input is all zero, before or after resizing and normalizing (then `out` is unspecified). Normalized when `normalize` is set.
+// A clean map of `size` from input `in`, into `out` (through `scratch` when resizing);
+// normalized when `normalize` is set. Returns false if the map carries nothing (all zero
+// before or after resizing, or nothing left to scale); then `out` is unspecified.
 inline bool prepare_input(const ImageView& in, cv::Size size, int interpolation, bool normalize,
                           Normalization mode, cv::Mat& scratch, cv::Mat& out) {
   const bool same_size = static_cast<int>(in.width()) == size.width &&
                          static_cast<int>(in.height()) == size.height;
-  cv::Mat& clean = same_size ? out : scratch;
-  if (!copy_finite(in, clean)) return false;
-  if (!same_size) cv::resize(clean, out, size, 0, 0, interpolation);
-  if (normalize) normalize_map(out, mode);
-  // Resizing can lose a lone non-zero pixel and normalizing can clip a negative map to 0.
-  return cv::countNonZero(out) > 0;
+  Range r = copy_finite(in, same_size ? out : scratch);
+  if (!r.nonzero()) return false;
+  if (!same_size) {
+    cv::resize(scratch, out, size, 0, 0, interpolation);
+    r = range_of(out);  // resizing can lose a lone non-zero pixel
+    if (!r.nonzero()) return false;
+  }
+  return normalize ? rescale(out, r, mode) : true;
+}
+
+// acc = acc ⊙ f, returning the range of the result.
+inline Range multiply_into(cv::Mat& acc, const cv::Mat& f) {
+  Range r;
+  for (int y = 0; y < acc.rows; ++y) {
+    float* a = acc.ptr<float>(y);
+    const float* b = f.ptr<float>(y);
+    for (int x = 0; x < acc.cols; ++x) {
+      a[x] *= b[x];
+      r.add(a[x]);
+    }
+  }
+  return r;
+}
+
+// acc = keep · acc + w · f, returning the range of the result.
+inline Range add_weighted_into(cv::Mat& acc, float keep, const cv::Mat& f, float w) {
+  Range r;
+  for (int y = 0; y < acc.rows; ++y) {
+    float* a = acc.ptr<float>(y);
+    const float* b = f.ptr<float>(y);
+    for (int x = 0; x < acc.cols; ++x) {
+      a[x] = keep * a[x] + w * b[x];
+      r.add(a[x]);
+    }
+  }
+  return r;
 }
 
 // Names for the `used` vector's elements, written into a vector packet's names block.

@@ -83,8 +83,11 @@ class Product : public Node {
       cv::Mat& target = any ? factor_ : product_;
       if (!prepare_input(view, size, interpolation_, normalize_inputs_, mode_, scratch_, target))
         continue;
-      if (any) cv::multiply(product_, factor_, product_);
-      normalize_map(product_, mode_);
+      if (any) {
+        rescale(product_, multiply_into(product_, factor_), mode_);
+      } else if (!normalize_inputs_) {
+        rescale(product_, range_of(product_), mode_);
+      }
       any = true;
       used[k] = 1.0f;
     }

@@ -139,7 +139,7 @@ class WeightedSum : public Node {
     const cv::Size size(static_cast<int>(base.width()), static_cast<int>(base.height()));
     std::fill(used_.begin(), used_.end(), 0.0f);
     if (prepare_input(base, size, interpolation_, normalize_inputs_, mode_, scratch_, sum_)) {
-      normalize_map(sum_, mode_);
+      if (!normalize_inputs_) rescale(sum_, range_of(sum_), mode_);
       used_[0] = 1.0f;
     } else {
       sum_.create(size, CV_32F);
@@ -161,9 +161,8 @@ class WeightedSum : public Node {
       }
       if (!prepare_input(view, size, interpolation_, normalize_inputs_, mode_, scratch_, term_))
         continue;
-      const double w = weights_[k];
-      cv::addWeighted(sum_, blend_ ? 1.0 - w : 1.0, term_, w, 0.0, sum_);
-      normalize_map(sum_, mode_);
+      const float w = static_cast<float>(weights_[k]);
+      rescale(sum_, add_weighted_into(sum_, blend_ ? 1.0f - w : 1.0f, term_, w), mode_);
       used_[k + 1] = 1.0f;
     }
 
