@@ -26,7 +26,8 @@
 //   sigma_min      float px > 0 (default 1), sigma_max float px (default 16): σ is clamped
 //   interpolation  enum area|linear (default area). area: each cell the mean of the pixels
 //                  under it, depth holes left out; linear: gray bilinear and depth nearest
-//                  (fast; never blends a reading with a hole).
+//                  (fast; never blends a reading with a hole). An input already at size ×
+//                  size is used as is.
 // Details: a depth difference counts only where both frames have a reading (holes appearing
 // or vanishing are not motion). Blobs are 8-connected (cv::connectedComponentsWithStats). The
 // centroid's depth is the mean of the readings in its 3 × 3 neighbourhood (clipped to the map);
@@ -207,6 +208,10 @@ class CoarseBlobs : public Node {
   void small_gray(const ImageView& in) {
     const cv::Mat src = cv_view(in);
     const cv::Size s(size_, size_);
+    if (src.size() == s) {  // already at size: no resampling
+      src.convertTo(gray_, CV_32F);
+      return;
+    }
     if (!area_) {
       cv::resize(src, resized_, s, 0, 0, cv::INTER_LINEAR);
       resized_.convertTo(gray_, CV_32F);
@@ -230,7 +235,7 @@ class CoarseBlobs : public Node {
     const cv::Mat src = cv_view(in);
     const cv::Size s(size_, size_);
     const bool mm = in.format() == SACCADE_PIXEL_DEPTH16;
-    if (area_) {
+    if (area_ && src.size() != s) {
       if (mm)
         depth_down_.run<uint16_t>(
             src, depth_, s, 0.0f, [](uint16_t v) { return v != 0; },
@@ -239,14 +244,19 @@ class CoarseBlobs : public Node {
         depth_down_.run<float>(src, depth_, s, 0.0f, reading, [](float v) { return v; });
       return;
     }
-    cv::resize(src, resized_, s, 0, 0, cv::INTER_NEAREST);
+    // Nearest, or already at size: one pixel per cell.
+    const cv::Mat* cells = &src;
+    if (src.size() != s) {
+      cv::resize(src, resized_, s, 0, 0, cv::INTER_NEAREST);
+      cells = &resized_;
+    }
     for (int y = 0; y < size_; ++y) {
       float* d = depth_.ptr<float>(y);
       if (mm) {
-        const uint16_t* r = resized_.ptr<uint16_t>(y);
+        const uint16_t* r = cells->ptr<uint16_t>(y);
         for (int x = 0; x < size_; ++x) d[x] = float(r[x]) * 0.001f;
       } else {
-        const float* r = resized_.ptr<float>(y);
+        const float* r = cells->ptr<float>(y);
         for (int x = 0; x < size_; ++x) d[x] = reading(r[x]) ? r[x] : 0.0f;
       }
     }

@@ -15,7 +15,8 @@
 //                  readings it covers (OpenCV INTER_AREA weights), pixels without a reading
 //                  (0 mm, NaN, ≤ 0, Inf) left out of both the sum and the weight; a cell with no
 //                  reading at all is 0 (area_mean.hpp). nearest: one input pixel per cell
-//                  (fast; holes stay holes until the closing).
+//                  (fast; holes stay holes until the closing). An input already at size ×
+//                  size is used as is.
 // The paper inverts the values and sets those out of the sensor's range to zero; it does not
 // say how, so the inversion is linear in metres over [0, max_depth].
 //
@@ -92,7 +93,7 @@ class DepthBias : public Node {
         ctx.alloc_image("bias", uint32_t(size_), uint32_t(size_), SACCADE_PIXEL_GRAY32F);
     cv::Mat dst = cv_view(out);
     const float to_m = in.format() == SACCADE_PIXEL_DEPTH16 ? 0.001f : 1.0f;
-    if (area_)
+    if (area_ && !(in.width() == uint32_t(size_) && in.height() == uint32_t(size_)))
       area_bias(cv_view(in), to_m);
     else
       nearest_bias(cv_view(in), to_m);
@@ -125,15 +126,20 @@ class DepthBias : public Node {
     }
   }
 
+  // Also the path for an input already at size (area and nearest agree there).
   void nearest_bias(const cv::Mat& src, float to_m) {
-    cv::resize(src, small_, cv::Size(size_, size_), 0, 0, cv::INTER_NEAREST);
+    const cv::Mat* cells = &src;
+    if (src.size() != cv::Size(size_, size_)) {
+      cv::resize(src, small_, cv::Size(size_, size_), 0, 0, cv::INTER_NEAREST);
+      cells = &small_;
+    }
     for (int y = 0; y < size_; ++y) {
       float* b = bias_.ptr<float>(y);
-      if (small_.type() == CV_16UC1) {
-        const uint16_t* s = small_.ptr<uint16_t>(y);
+      if (cells->type() == CV_16UC1) {
+        const uint16_t* s = cells->ptr<uint16_t>(y);
         for (int x = 0; x < size_; ++x) b[x] = s[x] ? bias_of(float(s[x]) * to_m) : 0.0f;
       } else {
-        const float* s = small_.ptr<float>(y);
+        const float* s = cells->ptr<float>(y);
         for (int x = 0; x < size_; ++x) b[x] = reading(s[x]) ? bias_of(s[x]) : 0.0f;
       }
     }
