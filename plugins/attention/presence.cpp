@@ -18,7 +18,7 @@
 //
 //   decision:
 //     plugin: saccade.attention.presence
-//     inputs: { boxes: attention.objects, motion: fine_motion.detected, sound: sound.detected }
+//     inputs: { boxes: attention.objects, motion: fine_motion.detected, sound: gate.detected }
 //     params: { keep: all }
 #include <saccade/plugin.hpp>
 

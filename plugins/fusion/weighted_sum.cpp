@@ -28,7 +28,8 @@
 //
 //   fused:
 //     plugin: saccade.fusion.weighted_sum
-//     inputs: { base: static_map.fused, in0: fine.bias, in1: coarse.bias, in2: sound.bias }
+//     inputs: { base: static_map.fused, in0: fine_motion_bias.saliency, in1: coarse_motion.bias,
+//               in2: sound.bias }
 //     params: { weights: [0.6, 0.6, 0.3], names: "fine,coarse,sound" }
 #include "fusion_support.hpp"
 
