@@ -1,7 +1,8 @@
 // Area-weighted downsampling that leaves out pixels without a value: each output cell is the
 // mean of the valid input pixels under it, each weighted by its overlap with the cell (OpenCV's
-// INTER_AREA weights), or "no value" if none is valid. Used for depth (0 mm / NaN = no reading)
-// and, with every pixel valid, for gray images.
+// INTER_AREA weights when shrinking), or "no value" if none is valid. When enlarging, a cell
+// takes the input pixel(s) it overlaps (OpenCV's INTER_AREA would interpolate bilinearly).
+// Used for depth (0 mm / NaN = no reading) and, with every pixel valid, for gray images.
 //
 // Written out rather than cv::resize(INTER_AREA) on a (value, weight) pair: that costs ~1.5 ms
 // at 640x480 because of the generic fractional-scale path; this separable pass over contiguous

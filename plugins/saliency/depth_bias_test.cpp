@@ -137,3 +137,20 @@ TEST_CASE("depth_bias: time per call (informative, not asserted)") {
     }
   }
 }
+
+TEST_CASE("depth_bias: without holes, area downsampling equals cv::resize INTER_AREA") {
+  Harness h(SACCADE_SALIENCY_PLUGIN);
+  auto node = h.make(kId, {{"closing", "1"}, {"max_depth", "10"}});
+  // Fractional scales (480 -> 64 is 7.5, 100 -> 64 is 1.5625, 99 -> 64 is 1.546875): the
+  // overlap weights must match OpenCV's. (When enlarging, OpenCV's INTER_AREA interpolates
+  // bilinearly; the node takes the overlapped input pixels instead.)
+  for (const cv::Size size : {cv::Size(640, 480), cv::Size(100, 70), cv::Size(130, 99)}) {
+    CAPTURE(size);
+    cv::Mat m = random_mat(size.height, size.width, CV_32FC1, 8) * 8.0 + 0.5;  // 0.5-8.5 m
+    cv::Mat area;
+    cv::resize(m, area, cv::Size(64, 64), 0, 0, cv::INTER_AREA);
+    cv::Mat expected = 1.0 - area / 10.0;
+    CHECK(count_differences(mat_of(h.run(*node, h.image(m, SACCADE_PIXEL_DEPTH32F, 8))[0]),
+                            expected, 2e-5) == 0);
+  }
+}

@@ -80,7 +80,8 @@ TEST_CASE("spectral_residual: equals the numpy reference on a 64x64 input") {
                {"smooth noise", smooth_noise, 3, 7},
                {"scene, mean 5, blur 5", scene_gray64(), 5, 5}};
   for (const auto& c : cases) {
-    CAPTURE(c.name);
+    const std::string name = c.name;
+    CAPTURE(name);
     auto node = h.make(kId, {{"mean_size", std::to_string(c.mean_size)},
                              {"blur_size", std::to_string(c.blur_size)}});
     const cv::Mat map = mat_of(h.run(*node, h.image(c.gray, SACCADE_PIXEL_GRAY32F, 16))[0]);
