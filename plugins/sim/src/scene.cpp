@@ -14,6 +14,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <opencv2/imgcodecs.hpp>
 #include <set>
 #include <sstream>
 
@@ -69,11 +70,16 @@ std::string join(const std::vector<std::string>& words) {
 
 const char* type_name(const YAML::Node& n) {
   switch (n.Type()) {
-    case YAML::NodeType::Null: return "nothing";
-    case YAML::NodeType::Scalar: return "a scalar";
-    case YAML::NodeType::Sequence: return "a list";
-    case YAML::NodeType::Map: return "a map";
-    default: return "an undefined value";
+    case YAML::NodeType::Null:
+      return "nothing";
+    case YAML::NodeType::Scalar:
+      return "a scalar";
+    case YAML::NodeType::Sequence:
+      return "a list";
+    case YAML::NodeType::Map:
+      return "a map";
+    default:
+      return "an undefined value";
   }
 }
 
@@ -115,7 +121,8 @@ struct Draft {
 
 class Reader {
  public:
-  Reader(std::string file, fs::path base_dir) : file_(std::move(file)), base_dir_(std::move(base_dir)) {}
+  Reader(std::string file, fs::path base_dir)
+      : file_(std::move(file)), base_dir_(std::move(base_dir)) {}
 
   [[noreturn]] void fail(const YAML::Node& n, const std::string& message) const {
     throw SceneError(location(file_, n.IsDefined() ? n.Mark() : YAML::Mark::null_mark()) + ": " +
@@ -123,7 +130,8 @@ class Reader {
   }
 
   // Checks that `n` is a map whose keys are all in `allowed` (and none repeats).
-  void keys(const YAML::Node& n, const std::string& what, const std::vector<std::string>& allowed) const {
+  void keys(const YAML::Node& n, const std::string& what,
+            const std::vector<std::string>& allowed) const {
     if (!n.IsMap())
       fail(n, what + ": expected a map with keys from " + join(allowed) + ", got " + type_name(n) +
                   (n.IsScalar() ? " '" + n.Scalar() + "'" : ""));
@@ -134,8 +142,8 @@ class Reader {
       const std::string& k = key.Scalar();
       if (!seen.insert(k).second) fail(key, what + ": duplicate key '" + k + "'");
       if (std::find(allowed.begin(), allowed.end(), k) == allowed.end())
-        fail(key, what + ": unknown key '" + k + "'" + did_you_mean(k, allowed) + "; allowed: " +
-                      join(allowed));
+        fail(key, what + ": unknown key '" + k + "'" + did_you_mean(k, allowed) +
+                      "; allowed: " + join(allowed));
     }
   }
 
@@ -255,8 +263,9 @@ class Reader {
   Vec3 color(const YAML::Node& n, const std::string& what) const {
     if (n.IsScalar()) {
       const std::string& s = n.Scalar();
-      const bool hex = s.size() == 7 && s[0] == '#' &&
-                       std::all_of(s.begin() + 1, s.end(), [](char c) { return std::isxdigit(uint8_t(c)); });
+      const bool hex =
+          s.size() == 7 && s[0] == '#' &&
+          std::all_of(s.begin() + 1, s.end(), [](char c) { return std::isxdigit(uint8_t(c)); });
       if (!hex) fail(n, what + ": expected [r, g, b] in 0..1 or \"#rrggbb\", got '" + s + "'");
       Vec3 linear;
       for (int i = 0; i < 3; ++i) {
@@ -273,20 +282,23 @@ class Reader {
   }
 
   Texture texture(const YAML::Node& n, const std::string& what, Texture t) const {
-    static const std::vector<std::string> kinds = {"flat",  "noise", "stripes", "checker",
-                                                   "wood",  "brick", "image"};
+    static const std::vector<std::string> kinds = {"flat", "noise", "stripes", "checker",
+                                                   "wood", "brick", "image"};
     auto kind_of = [&](const YAML::Node& k) {
       return static_cast<TextureKind>(
           std::find(kinds.begin(), kinds.end(), choice(k, what + ".kind", kinds)) - kinds.begin());
     };
     if (n.IsScalar()) {  // shorthand: just the kind
       t.kind = kind_of(n);
-      if (t.kind == TextureKind::image) fail(n, what + ": an image texture needs {kind: image, image: FILE}");
+      if (t.kind == TextureKind::image)
+        fail(n, what + ": an image texture needs {kind: image, image: FILE}");
       return t;
     }
     keys(n, what, {"kind", "color2", "scale", "contrast", "image"});
     if (n["image"]) {
       t.image = existing_file(n["image"], what + ".image");
+      if (!cv::haveImageReader(t.image))
+        fail(n["image"], what + ".image: '" + t.image + "' is not an image file OpenCV can read");
       t.kind = TextureKind::image;
     }
     if (n["kind"]) t.kind = kind_of(n["kind"]);
@@ -309,7 +321,8 @@ class Reader {
     keys(n, what, {"color", "texture", "reflectance"});
     if (n["color"]) m.color = color(n["color"], what + ".color");
     if (n["texture"]) m.texture = texture(n["texture"], what + ".texture", m.texture);
-    if (n["reflectance"]) m.reflectance = number(n["reflectance"], what + ".reflectance", 0.0, 100.0);
+    if (n["reflectance"])
+      m.reflectance = number(n["reflectance"], what + ".reflectance", 0.0, 100.0);
     return m;
   }
 
@@ -321,8 +334,9 @@ class Reader {
   }
 
   Room room(const YAML::Node& n, const std::string& what, PlacedRoom& placed) const {
-    keys(n, what, {"label", "min", "max", "height", "floor", "ceiling", "walls", "wall_materials",
-                   "walls_auto", "doors"});
+    keys(n, what,
+         {"label", "min", "max", "height", "floor", "ceiling", "walls", "wall_materials",
+          "walls_auto", "doors"});
     Room r;
     r.label = text(required(n, "label", what), what + ".label");
     r.min = vec2(required(n, "min", what), what + ".min");
@@ -338,10 +352,13 @@ class Reader {
     if (const YAML::Node w = n["wall_materials"]) {
       keys(w, what + ".wall_materials", sides);
       for (size_t s = 0; s < sides.size(); ++s)
-        if (w[sides[s]]) placed.side_materials[s] = material(w[sides[s]], what + ".wall_materials." + sides[s], r.walls);
+        if (w[sides[s]])
+          placed.side_materials[s] =
+              material(w[sides[s]], what + ".wall_materials." + sides[s], r.walls);
     }
     if (const YAML::Node doors = n["doors"]) {
-      if (!doors.IsSequence()) fail(doors, what + ".doors: expected a list, got " + type_name(doors));
+      if (!doors.IsSequence())
+        fail(doors, what + ".doors: expected a list, got " + type_name(doors));
       for (size_t i = 0; i < doors.size(); ++i) {
         const YAML::Node d = doors[i];
         const std::string dw = what + ".doors[" + std::to_string(i) + "]";
@@ -354,7 +371,8 @@ class Reader {
         if (d["width"]) door.width = positive(d["width"], dw + ".width", length);
         if (door.offset + door.width > length + 1e-9)
           fail(d, dw + ": offset + width (" + format_number(door.offset + door.width) +
-                      " m) is past the end of the " + door.wall + " wall (" + format_number(length) + " m)");
+                      " m) is past the end of the " + door.wall + " wall (" +
+                      format_number(length) + " m)");
         if (d["height"]) door.height = positive(d["height"], dw + ".height", r.height);
         if (door.height > r.height)
           fail(d, dw + ": door height " + format_number(door.height) + " m is above the ceiling (" +
@@ -368,12 +386,13 @@ class Reader {
   }
 
   Solid solid(const YAML::Node& n, const std::string& what) const {
-    keys(n, what, {"shape", "id", "label", "center", "size", "yaw_deg", "material", "image_face",
-                   "truth"});
+    keys(n, what,
+         {"shape", "id", "label", "center", "size", "yaw_deg", "material", "image_face", "truth"});
     Solid s;
     if (n["shape"])
-      s.shape = choice(n["shape"], what + ".shape", {"box", "cylinder"}) == "box" ? Solid::Shape::box
-                                                                                  : Solid::Shape::cylinder;
+      s.shape = choice(n["shape"], what + ".shape", {"box", "cylinder"}) == "box"
+                    ? Solid::Shape::box
+                    : Solid::Shape::cylinder;
     if (n["id"]) s.id = text(n["id"], what + ".id");
     s.label = n["label"] ? text(n["label"], what + ".label") : "object";
     const auto c = numbers(required(n, "center", what), what + ".center", 2, 3);
@@ -381,11 +400,13 @@ class Reader {
     const YAML::Node size = required(n, "size", what);
     s.size = vec3(size, what + ".size");
     for (int i = 0; i < 3; ++i)
-      if (!(s.size[i] > 0)) fail(size[i], what + ".size: every extent must be > 0, got " + format_number(s.size[i]));
+      if (!(s.size[i] > 0))
+        fail(size[i], what + ".size: every extent must be > 0, got " + format_number(s.size[i]));
     if (n["yaw_deg"]) s.yaw = radians(number(n["yaw_deg"], what + ".yaw_deg", -360.0, 360.0));
     if (n["material"]) s.material = material(n["material"], what + ".material");
     if (n["image_face"]) {
-      if (s.shape != Solid::Shape::box) fail(n["image_face"], what + ".image_face: only boxes have faces");
+      if (s.shape != Solid::Shape::box)
+        fail(n["image_face"], what + ".image_face: only boxes have faces");
       s.image_face = choice(n["image_face"], what + ".image_face", {"+x", "-x", "+y", "-y"});
     }
     if (s.material.texture.kind == TextureKind::image && s.image_face.empty() &&
@@ -405,15 +426,18 @@ class Reader {
   }
 
   Person person(const YAML::Node& n, const std::string& what) const {
-    keys(n, what, {"id", "height", "shoulder_width", "body_depth", "head_width", "head_height",
-                   "skin", "hair", "shirt", "trousers", "path", "head", "voice", "speech"});
+    keys(n, what,
+         {"id", "height", "shoulder_width", "body_depth", "head_width", "head_height", "skin",
+          "hair", "shirt", "trousers", "path", "head", "voice", "speech"});
     Person p;
     if (n["id"]) p.id = text(n["id"], what + ".id");
     if (n["height"]) p.height = number(n["height"], what + ".height", 0.5, 2.5);
-    if (n["shoulder_width"]) p.shoulder_width = number(n["shoulder_width"], what + ".shoulder_width", 0.1, 1.0);
+    if (n["shoulder_width"])
+      p.shoulder_width = number(n["shoulder_width"], what + ".shoulder_width", 0.1, 1.0);
     if (n["body_depth"]) p.body_depth = number(n["body_depth"], what + ".body_depth", 0.05, 1.0);
     if (n["head_width"]) p.head_width = number(n["head_width"], what + ".head_width", 0.05, 0.4);
-    if (n["head_height"]) p.head_height = number(n["head_height"], what + ".head_height", 0.05, 0.5);
+    if (n["head_height"])
+      p.head_height = number(n["head_height"], what + ".head_height", 0.05, 0.5);
     if (n["skin"]) p.skin = color(n["skin"], what + ".skin");
     if (n["hair"]) p.hair = color(n["hair"], what + ".hair");
     p.shirt.color = {0.2, 0.3, 0.6};
@@ -424,7 +448,8 @@ class Reader {
     const YAML::Node path = n["path"];
     if (!path.IsDefined()) fail(n, what + ": a person needs a 'path' with at least one waypoint");
     if (!path.IsSequence() || path.size() == 0)
-      fail(path, what + ".path: expected a list of at least one waypoint {t, at, yaw_deg, posture}");
+      fail(path,
+           what + ".path: expected a list of at least one waypoint {t, at, yaw_deg, posture}");
     for (size_t i = 0; i < path.size(); ++i) {
       const YAML::Node w = path[i];
       const std::string ww = what + ".path[" + std::to_string(i) + "]";
@@ -444,7 +469,8 @@ class Reader {
     }
 
     if (const YAML::Node head = n["head"]) {
-      if (!head.IsSequence()) fail(head, what + ".head: expected a list of {t, yaw_deg, pitch_deg, look_at}");
+      if (!head.IsSequence())
+        fail(head, what + ".head: expected a list of {t, yaw_deg, pitch_deg, look_at}");
       for (size_t i = 0; i < head.size(); ++i) {
         const YAML::Node k = head[i];
         const std::string kw = what + ".head[" + std::to_string(i) + "]";
@@ -453,7 +479,8 @@ class Reader {
         key.t = number(required(k, "t", kw), kw + ".t", 0.0, 1e6);
         if (i > 0) increasing(k["t"], p.head.back().t, key.t, i, kw + ".t");
         if (k["yaw_deg"]) key.yaw = radians(number(k["yaw_deg"], kw + ".yaw_deg", -180.0, 180.0));
-        if (k["pitch_deg"]) key.pitch = radians(number(k["pitch_deg"], kw + ".pitch_deg", -90.0, 90.0));
+        if (k["pitch_deg"])
+          key.pitch = radians(number(k["pitch_deg"], kw + ".pitch_deg", -90.0, 90.0));
         if (k["look_at"]) {
           choice(k["look_at"], kw + ".look_at", {"robot"});
           key.look_at_robot = true;
@@ -463,7 +490,8 @@ class Reader {
     }
     if (n["voice"]) p.voice = voice(n["voice"], what + ".voice");
     if (const YAML::Node speech = n["speech"]) {
-      if (!speech.IsSequence()) fail(speech, what + ".speech: expected a list of {start, end, text | wav, gap}");
+      if (!speech.IsSequence())
+        fail(speech, what + ".speech: expected a list of {start, end, text | wav, gap}");
       for (size_t i = 0; i < speech.size(); ++i) {
         const YAML::Node u = speech[i];
         const std::string uw = what + ".speech[" + std::to_string(i) + "]";
@@ -476,7 +504,8 @@ class Reader {
                              format_number(utt.start) + ")");
         if (!p.speech.empty() && utt.start < p.speech.back().end)
           fail(u["start"], uw + ": starts at " + format_number(utt.start) +
-                               " before the previous utterance ends (" + format_number(p.speech.back().end) + ")");
+                               " before the previous utterance ends (" +
+                               format_number(p.speech.back().end) + ")");
         if (u["text"].IsDefined() == u["wav"].IsDefined())
           fail(u, uw + ": give exactly one of 'text' and 'wav'");
         if (u["text"]) utt.text = text(u["text"], uw + ".text");
@@ -489,21 +518,25 @@ class Reader {
   }
 
   SoundSource sound(const YAML::Node& n, const std::string& what) const {
-    keys(n, what, {"id", "position", "kind", "frequency", "wav", "text", "voice", "level_db", "active"});
+    keys(n, what,
+         {"id", "position", "kind", "frequency", "wav", "text", "voice", "level_db", "active"});
     SoundSource s;
     if (n["id"]) s.id = text(n["id"], what + ".id");
     s.position = vec3(required(n, "position", what), what + ".position");
     static const std::vector<std::string> kinds = {"noise", "tone", "wav", "speech"};
     if (n["kind"])
       s.kind = static_cast<SoundSource::Kind>(
-          std::find(kinds.begin(), kinds.end(), choice(n["kind"], what + ".kind", kinds)) - kinds.begin());
+          std::find(kinds.begin(), kinds.end(), choice(n["kind"], what + ".kind", kinds)) -
+          kinds.begin());
     if (n["frequency"]) s.frequency = number(n["frequency"], what + ".frequency", 1.0, 22000.0);
     if (n["wav"]) s.wav = existing_file(n["wav"], what + ".wav");
     if (n["text"]) s.text = text(n["text"], what + ".text");
     if (n["voice"]) s.voice = voice(n["voice"], what + ".voice");
     if (n["level_db"]) s.level_db = number(n["level_db"], what + ".level_db", 0.0, 140.0);
-    if (s.kind == SoundSource::Kind::wav && s.wav.empty()) fail(n, what + ": kind wav needs a 'wav' file");
-    if (s.kind == SoundSource::Kind::speech && s.text.empty()) fail(n, what + ": kind speech needs a 'text'");
+    if (s.kind == SoundSource::Kind::wav && s.wav.empty())
+      fail(n, what + ": kind wav needs a 'wav' file");
+    if (s.kind == SoundSource::Kind::speech && s.text.empty())
+      fail(n, what + ": kind speech needs a 'text'");
     if (const YAML::Node active = n["active"]) {
       if (!active.IsSequence()) fail(active, what + ".active: expected a list of [start, end]");
       for (size_t i = 0; i < active.size(); ++i) {
@@ -563,7 +596,9 @@ class Reader {
       draft.has_robot_path = true;
     }
     if (const YAML::Node mounts = n["mounts"]) {
-      if (!mounts.IsMap()) fail(mounts, "robot.mounts: expected a map of name: {position, yaw_deg, pitch_deg, roll_deg}");
+      if (!mounts.IsMap())
+        fail(mounts,
+             "robot.mounts: expected a map of name: {position, yaw_deg, pitch_deg, roll_deg}");
       for (const auto& entry : mounts) {
         const std::string name = text(entry.first, "robot.mounts key");
         const std::string mw = "robot.mounts." + name;
@@ -572,14 +607,17 @@ class Reader {
         Mount mount;
         if (m["position"]) mount.position = vec3(m["position"], mw + ".position");
         if (m["yaw_deg"]) mount.yaw = radians(number(m["yaw_deg"], mw + ".yaw_deg", -360.0, 360.0));
-        if (m["pitch_deg"]) mount.pitch = radians(number(m["pitch_deg"], mw + ".pitch_deg", -90.0, 90.0));
-        if (m["roll_deg"]) mount.roll = radians(number(m["roll_deg"], mw + ".roll_deg", -180.0, 180.0));
+        if (m["pitch_deg"])
+          mount.pitch = radians(number(m["pitch_deg"], mw + ".pitch_deg", -90.0, 90.0));
+        if (m["roll_deg"])
+          mount.roll = radians(number(m["roll_deg"], mw + ".roll_deg", -180.0, 180.0));
         robot.mounts[name] = mount;
       }
     }
     if (n["microphone_spacing"])
       robot.microphone_spacing = positive(n["microphone_spacing"], "robot.microphone_spacing", 2.0);
-    if (n["ego_noise_db"]) robot.ego_noise_db = number(n["ego_noise_db"], "robot.ego_noise_db", 0.0, 140.0);
+    if (n["ego_noise_db"])
+      robot.ego_noise_db = number(n["ego_noise_db"], "robot.ego_noise_db", 0.0, 140.0);
   }
 
   // Reads this file's keys on top of `draft` (empty, or what the base files gave).
@@ -588,7 +626,8 @@ class Reader {
     if (root["name"]) s.name = text(root["name"], "name");
     if (root["seed"]) s.seed = unsigned_integer(root["seed"], "seed");
     if (root["duration"]) s.duration = positive(root["duration"], "duration", 1e6);
-    if (root["room_noise_db"]) s.room_noise_db = number(root["room_noise_db"], "room_noise_db", 0.0, 140.0);
+    if (root["room_noise_db"])
+      s.room_noise_db = number(root["room_noise_db"], "room_noise_db", 0.0, 140.0);
     if (root["lighting"]) lighting(root["lighting"], s);
     if (const YAML::Node replace = root["replace_furniture"]) {
       if (!root["base"]) fail(replace, "replace_furniture: only meaningful with 'base'");
@@ -597,7 +636,8 @@ class Reader {
     auto list = [&](const char* key, auto&& each) {
       const YAML::Node items = root[key];
       if (!items) return;
-      if (!items.IsSequence()) fail(items, std::string(key) + ": expected a list, got " + type_name(items));
+      if (!items.IsSequence())
+        fail(items, std::string(key) + ": expected a list, got " + type_name(items));
       for (size_t i = 0; i < items.size(); ++i)
         each(items[i], std::string(key) + "[" + std::to_string(i) + "]");
     };
@@ -608,13 +648,16 @@ class Reader {
       draft.rooms.push_back(std::move(placed));
     });
     list("furniture", [&](const YAML::Node& n, const std::string& what) {
-      draft.furniture.push_back({solid(n, what), location(file_, n["id"] ? n["id"].Mark() : n.Mark())});
+      draft.furniture.push_back(
+          {solid(n, what), location(file_, n["id"] ? n["id"].Mark() : n.Mark())});
     });
     list("people", [&](const YAML::Node& n, const std::string& what) {
-      draft.people.push_back({person(n, what), location(file_, n["id"] ? n["id"].Mark() : n.Mark())});
+      draft.people.push_back(
+          {person(n, what), location(file_, n["id"] ? n["id"].Mark() : n.Mark())});
     });
     list("sounds", [&](const YAML::Node& n, const std::string& what) {
-      draft.sounds.push_back({sound(n, what), location(file_, n["id"] ? n["id"].Mark() : n.Mark())});
+      draft.sounds.push_back(
+          {sound(n, what), location(file_, n["id"] ? n["id"].Mark() : n.Mark())});
     });
     if (root["robot"]) robot(root["robot"], draft);
   }
@@ -627,10 +670,9 @@ class Reader {
   fs::path base_dir_;
 };
 
-const std::vector<std::string> kTopKeys = {"name",     "seed",   "duration", "base",
-                                           "replace_furniture",   "rooms",    "furniture",
-                                           "people",   "sounds", "lighting", "room_noise_db",
-                                           "robot"};
+const std::vector<std::string> kTopKeys = {
+    "name",      "seed",   "duration", "base",     "replace_furniture", "rooms",
+    "furniture", "people", "sounds",   "lighting", "room_noise_db",     "robot"};
 
 YAML::Node parse_yaml(const std::string& yaml, const std::string& file) {
   try {
@@ -642,7 +684,9 @@ YAML::Node parse_yaml(const std::string& yaml, const std::string& file) {
 
 std::string read_text(const fs::path& path, const std::string& context) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw SceneError(context + path.string() + ": cannot read the scene file (missing or unreadable)");
+  if (!in)
+    throw SceneError(context + path.string() +
+                     ": cannot read the scene file (missing or unreadable)");
   std::ostringstream s;
   s << in.rdbuf();
   return s.str();
@@ -721,10 +765,14 @@ void generate_walls(const std::vector<PlacedRoom>& rooms, std::vector<Solid>& wa
     };
     if (r.walls_auto) {
       // South and north run past the corners so that the four sides close the rectangle.
-      boxes.push_back({0, r.min.x() - t, r.max.x() + t, r.min.y() - t, r.min.y(), r.height, side_material(0)});
-      boxes.push_back({1, r.min.y(), r.max.y(), r.max.x(), r.max.x() + t, r.height, side_material(1)});
-      boxes.push_back({0, r.min.x() - t, r.max.x() + t, r.max.y(), r.max.y() + t, r.height, side_material(2)});
-      boxes.push_back({1, r.min.y(), r.max.y(), r.min.x() - t, r.min.x(), r.height, side_material(3)});
+      boxes.push_back(
+          {0, r.min.x() - t, r.max.x() + t, r.min.y() - t, r.min.y(), r.height, side_material(0)});
+      boxes.push_back(
+          {1, r.min.y(), r.max.y(), r.max.x(), r.max.x() + t, r.height, side_material(1)});
+      boxes.push_back(
+          {0, r.min.x() - t, r.max.x() + t, r.max.y(), r.max.y() + t, r.height, side_material(2)});
+      boxes.push_back(
+          {1, r.min.y(), r.max.y(), r.min.x() - t, r.min.x(), r.height, side_material(3)});
     }
     for (const Door& d : r.doors) {
       // `offset` is from the wall's left end as seen from inside the room, facing the wall.
@@ -769,8 +817,9 @@ void generate_walls(const std::vector<PlacedRoom>& rooms, std::vector<Solid>& wa
       cuts.push_back(std::clamp(o.a1, w.a0, w.a1));
     }
     std::sort(cuts.begin(), cuts.end());
-    cuts.erase(std::unique(cuts.begin(), cuts.end(), [](double a, double b) { return b - a < 1e-9; }),
-               cuts.end());
+    cuts.erase(
+        std::unique(cuts.begin(), cuts.end(), [](double a, double b) { return b - a < 1e-9; }),
+        cuts.end());
     // Merge neighbouring pieces with the same opening height.
     double piece_start = cuts[0], piece_open = -1;
     auto emit = [&](double a0, double a1, double open_height) {
@@ -802,8 +851,9 @@ void name_solids(std::vector<Solid>& solids, std::set<std::string>& taken,
   std::map<std::string, int> next;
   for (Solid& s : solids) {
     if (!s.id.empty()) continue;
-    const std::string prefix =
-        !fixed_prefix.empty() ? fixed_prefix : s.shape == Solid::Shape::box ? "box" : "cylinder";
+    const std::string prefix = !fixed_prefix.empty()          ? fixed_prefix
+                               : s.shape == Solid::Shape::box ? "box"
+                                                              : "cylinder";
     int& n = next.try_emplace(prefix, 1).first->second;
     while (taken.count(prefix + std::to_string(n))) ++n;
     s.id = prefix + std::to_string(n++);
@@ -816,7 +866,8 @@ Scene finish(Draft&& draft, const std::string& file) {
   scene.path = file;
   if (scene.name.empty()) scene.name = fs::path(file).stem().string();
   if (!draft.has_robot_path)
-    throw SceneError(draft.robot_where + ": robot: a 'path' with at least one waypoint is required");
+    throw SceneError(draft.robot_where +
+                     ": robot: a 'path' with at least one waypoint is required");
 
   // Ids: solids and people share one namespace (both appear as truth objects); sounds their own.
   std::map<std::string, std::string> seen;
@@ -824,7 +875,8 @@ Scene finish(Draft&& draft, const std::string& file) {
     if (id.empty()) return;
     const auto [it, fresh] = seen.emplace(id, where);
     if (!fresh)
-      throw SceneError(where + ": duplicate " + what + " id '" + id + "' (first used at " + it->second + ")");
+      throw SceneError(where + ": duplicate " + what + " id '" + id + "' (first used at " +
+                       it->second + ")");
   };
   for (const auto& f : draft.furniture) claim(f.solid.id, f.where, "solid");
   for (const auto& p : draft.people) claim(p.person.id, p.where, "person");
@@ -833,7 +885,8 @@ Scene finish(Draft&& draft, const std::string& file) {
     if (s.sound.id.empty()) continue;
     const auto [it, fresh] = sound_ids.emplace(s.sound.id, s.where);
     if (!fresh)
-      throw SceneError(s.where + ": duplicate sound id '" + s.sound.id + "' (first used at " + it->second + ")");
+      throw SceneError(s.where + ": duplicate sound id '" + s.sound.id + "' (first used at " +
+                       it->second + ")");
   }
 
   std::set<std::string> taken;

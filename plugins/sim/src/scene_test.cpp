@@ -9,6 +9,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <opencv2/imgcodecs.hpp>
 
 namespace sim = saccade::sim;
 namespace fs = std::filesystem;
@@ -32,9 +33,12 @@ struct Extent {
   double x0, x1, y0, y1, z0, z1;
 };
 Extent extent(const sim::Solid& s) {
-  return {s.center.x() - s.size.x() / 2, s.center.x() + s.size.x() / 2,
-          s.center.y() - s.size.y() / 2, s.center.y() + s.size.y() / 2,
-          s.center.z(),                  s.center.z() + s.size.z()};
+  return {s.center.x() - s.size.x() / 2,
+          s.center.x() + s.size.x() / 2,
+          s.center.y() - s.size.y() / 2,
+          s.center.y() + s.size.y() / 2,
+          s.center.z(),
+          s.center.z() + s.size.z()};
 }
 
 std::vector<Extent> walls_of(const sim::Scene& scene) {
@@ -47,8 +51,9 @@ std::vector<Extent> walls_of(const sim::Scene& scene) {
 bool has_extent(const std::vector<Extent>& walls, const Extent& e) {
   const double tol = 1e-9;
   return std::any_of(walls.begin(), walls.end(), [&](const Extent& w) {
-    return std::abs(w.x0 - e.x0) < tol && std::abs(w.x1 - e.x1) < tol && std::abs(w.y0 - e.y0) < tol &&
-           std::abs(w.y1 - e.y1) < tol && std::abs(w.z0 - e.z0) < tol && std::abs(w.z1 - e.z1) < tol;
+    return std::abs(w.x0 - e.x0) < tol && std::abs(w.x1 - e.x1) < tol &&
+           std::abs(w.y0 - e.y0) < tol && std::abs(w.y1 - e.y1) < tol &&
+           std::abs(w.z0 - e.z0) < tol && std::abs(w.z1 - e.z1) < tol;
   });
 }
 
@@ -83,37 +88,40 @@ TEST_CASE("scene errors name the file, line and column of the mistake") {
       // Unknown top-level key, with a suggestion.
       {kRobot + "duraton: 5\n", "s.yaml:3:1: ", "unknown key 'duraton' (did you mean 'duration'?)"},
       // Negative size: the offending number itself.
-      {kRobot + "furniture:\n  - {id: a, center: [0, 0], size: [1, -1, 1]}\n", "s.yaml:4:39: ",
-       "every extent must be > 0"},
+      {kRobot + "furniture:\n  - {id: a, center: [0, 0], size: [1, -1, 1]}\n",
+       "s.yaml:4:39: ", "every extent must be > 0"},
       // Reflectance below 0.
-      {kRobot + "furniture:\n  - center: [0, 0]\n    size: [1, 1, 1]\n    material: {reflectance: -0.2}\n",
+      {kRobot + "furniture:\n  - center: [0, 0]\n    size: [1, 1, 1]\n    material: {reflectance: "
+                "-0.2}\n",
        "s.yaml:6:29: ", "reflectance must be in [0, 100], got -0.2"},
       // Waypoint times not increasing.
       {kRobot + "people:\n  - path:\n      - {t: 2, at: [0, 0]}\n      - {t: 1, at: [1, 0]}\n",
        "s.yaml:6:13: ", "times must increase, got 1 after 2"},
       // Utterance ending before it starts.
-      {kRobot + "people:\n  - path: [{t: 0, at: [0, 0]}]\n    speech: [{start: 3, end: 2, text: hi}]\n",
+      {kRobot +
+           "people:\n  - path: [{t: 0, at: [0, 0]}]\n    speech: [{start: 3, end: 2, text: hi}]\n",
        "s.yaml:5:30: ", "end (2) must be after start (3)"},
       // Duplicate ids across furniture and people.
       {kRobot + "furniture:\n  - {id: bob, center: [0, 0], size: [1, 1, 1]}\n"
                 "people:\n  - {id: bob, path: [{t: 0, at: [1, 1]}]}\n",
        "s.yaml:6:10: ", "duplicate person id 'bob' (first used at s.yaml:4:10)"},
       // A person without a path.
-      {kRobot + "people:\n  - id: alice\n    height: 1.6\n", "s.yaml:4:5: ", "a person needs a 'path'"},
+      {kRobot + "people:\n  - id: alice\n    height: 1.6\n",
+       "s.yaml:4:5: ", "a person needs a 'path'"},
       // A robot without a path.
-      {"robot:\n  mounts: {xtion: {position: [0, 0, 1]}}\n", "s.yaml:2:3: ",
-       "robot: a 'path' with at least one waypoint is required"},
+      {"robot:\n  mounts: {xtion: {position: [0, 0, 1]}}\n",
+       "s.yaml:2:3: ", "robot: a 'path' with at least one waypoint is required"},
       // No robot at all.
       {"name: empty\n", "s.yaml:1:1: ", "robot: a 'path'"},
       // Wrong type.
-      {kRobot + "people:\n  - path: [{t: 0, at: [0, 0]}]\n    height: tall\n", "s.yaml:5:13: ",
-       "height: expected a number, got 'tall'"},
+      {kRobot + "people:\n  - path: [{t: 0, at: [0, 0]}]\n    height: tall\n",
+       "s.yaml:5:13: ", "height: expected a number, got 'tall'"},
       // A color that is neither [r, g, b] nor #rrggbb.
-      {kRobot + "rooms:\n  - {label: hall, min: [0, 0], max: [2, 2], walls: '#12345'}\n", "s.yaml:4:52: ",
-       "expected [r, g, b] in 0..1 or \"#rrggbb\""},
+      {kRobot + "rooms:\n  - {label: hall, min: [0, 0], max: [2, 2], walls: '#12345'}\n",
+       "s.yaml:4:52: ", "expected [r, g, b] in 0..1 or \"#rrggbb\""},
       // Unknown key inside a nested map.
-      {kRobot + "lighting: {ambient: 0.2, gian: [[0, 1]]}\n", "s.yaml:3:26: ",
-       "unknown key 'gian' (did you mean 'gain'?)"},
+      {kRobot + "lighting: {ambient: 0.2, gian: [[0, 1]]}\n",
+       "s.yaml:3:26: ", "unknown key 'gian' (did you mean 'gain'?)"},
       // A texture file that does not exist.
       {kRobot + "furniture:\n  - center: [0, 0]\n    size: [0.02, 1, 1]\n"
                 "    material: {texture: {image: no/such.png}}\n",
@@ -123,10 +131,11 @@ TEST_CASE("scene errors name the file, line and column of the mistake") {
                 "    doors: [{wall: north, offset: 1.5, width: 0.9}]\n",
        "s.yaml:7:13: ", "past the end of the north wall"},
       // A misspelt enumeration value.
-      {kRobot + "furniture:\n  - {shape: cylindre, center: [0, 0], size: [1, 1, 1]}\n", "s.yaml:4:13: ",
-       "'cylindre' is not one of box, cylinder (did you mean 'cylinder'?)"},
+      {kRobot + "furniture:\n  - {shape: cylindre, center: [0, 0], size: [1, 1, 1]}\n",
+       "s.yaml:4:13: ", "'cylindre' is not one of box, cylinder (did you mean 'cylinder'?)"},
       // A scalar where a map belongs.
-      {kRobot + "people:\n  - 5\n", "s.yaml:4:5: ", "people[0]: expected a map with keys from id, height"},
+      {kRobot + "people:\n  - 5\n",
+       "s.yaml:4:5: ", "people[0]: expected a map with keys from id, height"},
       // YAML syntax error.
       {kRobot + "rooms: [\n", "s.yaml:4:1: ", ""},
   };
@@ -187,16 +196,17 @@ TEST_CASE("walls are generated outside the room and split around a door") {
   // Room 4 x 3 m, 2.5 m high; a 1 m door on the north wall starting 1 m from its left (west)
   // end seen from inside, 2 m high; a closed 0.8 m door on the south wall 1 m from its left
   // end, which seen from inside (facing south) is the east end: x in [4 - 1 - 0.8, 4 - 1].
-  const auto scene = sim::parse_scene(kRobot +
-                                          "rooms:\n"
-                                          "  - label: box room\n"
-                                          "    min: [0, 0]\n"
-                                          "    max: [4, 3]\n"
-                                          "    height: 2.5\n"
-                                          "    doors:\n"
-                                          "      - {wall: north, offset: 1, width: 1, height: 2}\n"
-                                          "      - {wall: south, offset: 1, width: 0.8, height: 2, open: false}\n",
-                                      "s.yaml", ".");
+  const auto scene =
+      sim::parse_scene(kRobot +
+                           "rooms:\n"
+                           "  - label: box room\n"
+                           "    min: [0, 0]\n"
+                           "    max: [4, 3]\n"
+                           "    height: 2.5\n"
+                           "    doors:\n"
+                           "      - {wall: north, offset: 1, width: 1, height: 2}\n"
+                           "      - {wall: south, offset: 1, width: 0.8, height: 2, open: false}\n",
+                       "s.yaml", ".");
   const auto walls = walls_of(scene);
   CHECK(walls.size() == 8);
   // North: x in [-0.1, 1], lintel over [1, 2] from 2 to 2.5, x in [2, 4.1]; y in [3, 3.1].
@@ -229,11 +239,12 @@ TEST_CASE("walls are generated outside the room and split around a door") {
 TEST_CASE("a door on a shared side opens both rooms' walls") {
   // A: [0, 4] x [0, 3]; B: [4, 7] x [0, 3], 2.4 m high. A's east door, offset 0.5 from the
   // left end seen from inside (facing east, left = north): y in [3 - 0.5 - 1, 3 - 0.5].
-  const auto scene = sim::parse_scene(kRobot +
-                                          "rooms:\n"
-                                          "  - {label: a, min: [0, 0], max: [4, 3], doors: [{wall: east, offset: 0.5, width: 1}]}\n"
-                                          "  - {label: b, min: [4, 0], max: [7, 3], height: 2.4}\n",
-                                      "s.yaml", ".");
+  const auto scene = sim::parse_scene(
+      kRobot +
+          "rooms:\n"
+          "  - {label: a, min: [0, 0], max: [4, 3], doors: [{wall: east, offset: 0.5, width: 1}]}\n"
+          "  - {label: b, min: [4, 0], max: [7, 3], height: 2.4}\n",
+      "s.yaml", ".");
   const auto walls = walls_of(scene);
   // A's east wall (x 4 .. 4.1, 2.6 high) and B's west wall (x 3.9 .. 4, 2.4 high), both cut.
   CHECK(has_extent(walls, {4, 4.1, 0, 1.5, 0, 2.6}));
@@ -251,7 +262,14 @@ TEST_CASE("a door on a shared side opens both rooms' walls") {
 
 TEST_CASE("relative paths resolve against the scene file's folder; base files inherit") {
   const fs::path dir = scratch("paths");
-  write(dir / "textures" / "poster.png", "not really a png; only its existence is checked");
+  fs::create_directories(dir / "textures");
+  REQUIRE(cv::imwrite((dir / "textures" / "poster.png").string(),
+                      cv::Mat(4, 3, CV_8UC3, cv::Scalar(0, 128, 255))));
+  write(dir / "textures" / "fake.png", "not an image");
+  write(dir / "fake.yaml",
+        "robot:\n  path: [{t: 0, at: [0, 0]}]\n"
+        "furniture:\n  - {center: [0, 0], size: [0.02, 1, 1], image_face: +x,\n"
+        "     material: {texture: {image: textures/fake.png}}}\n");
   write(dir / "base.yaml",
         "name: base\nseed: 7\nduration: 12\n"
         "robot:\n  path: [{t: 0, at: [1, 1]}]\n  mounts: {xtion: {position: [0, 0, 1.1]}}\n"
@@ -266,7 +284,8 @@ TEST_CASE("relative paths resolve against the scene file's folder; base files in
         "people:\n  - {id: p, path: [{t: 0, at: [2, 2]}]}\n"
         "robot:\n  mounts: {pantilt: {position: [0, 0, 1.4]}}\n");
   write(dir / "variants" / "added.yaml",
-        "base: ../base.yaml\nduration: 30\nfurniture:\n  - {id: table, center: [3, 1], size: [1, 1, 0.7]}\n");
+        "base: ../base.yaml\nduration: 30\nfurniture:\n  - {id: table, center: [3, 1], size: [1, "
+        "1, 0.7]}\n");
   write(dir / "loop.yaml", "base: loop.yaml\nrobot:\n  path: [{t: 0, at: [0, 0]}]\n");
 
   const auto base = sim::load_scene((dir / "base.yaml").string());
@@ -294,10 +313,20 @@ TEST_CASE("relative paths resolve against the scene file's folder; base files in
   CHECK(added.solids[2].id == "table");
 
   try {
+    sim::load_scene((dir / "fake.yaml").string());
+    FAIL("a texture that is no image loaded");
+  } catch (const sim::SceneError& e) {
+    CHECK(std::string(e.what()).rfind(
+              (dir / "fake.yaml").string() + ":5:34: furniture[0].material.texture.image: ", 0) ==
+          0);
+    CHECK(std::string(e.what()).find("is not an image file OpenCV can read") != std::string::npos);
+  }
+  try {
     sim::load_scene((dir / "absent.yaml").string());
     FAIL("a missing scene file loaded");
   } catch (const sim::SceneError& e) {
-    CHECK(std::string(e.what()).find("absent.yaml: cannot read the scene file") != std::string::npos);
+    CHECK(std::string(e.what()).find("absent.yaml: cannot read the scene file") !=
+          std::string::npos);
   }
 
   const std::string loop_error = [&] {
@@ -319,10 +348,12 @@ TEST_CASE("relative paths resolve against the scene file's folder; base files in
 // ellipse approximated by its larger radius, the scenes' cylinders are round).
 double footprint_distance(const sim::Solid& s, const sim::Vec2& p) {
   const sim::Vec2 d = p - s.center.head<2>();
-  if (s.shape == sim::Solid::Shape::cylinder) return d.norm() - 0.5 * std::max(s.size.x(), s.size.y());
+  if (s.shape == sim::Solid::Shape::cylinder)
+    return d.norm() - 0.5 * std::max(s.size.x(), s.size.y());
   const double c = std::cos(s.yaw), sn = std::sin(s.yaw);
   const sim::Vec2 local(c * d.x() + sn * d.y(), -sn * d.x() + c * d.y());
-  const sim::Vec2 outside((std::abs(local.x()) - s.size.x() / 2), (std::abs(local.y()) - s.size.y() / 2));
+  const sim::Vec2 outside((std::abs(local.x()) - s.size.x() / 2),
+                          (std::abs(local.y()) - s.size.y() / 2));
   return outside.cwiseMax(0.0).norm() + std::min(0.0, outside.maxCoeff());
 }
 
@@ -399,10 +430,14 @@ TEST_CASE("the annotated example in docs/scenes.md loads") {
   std::string line, example;
   bool inside = false, done = false;
   while (!done && std::getline(in, line)) {
-    if (!inside && line == "## Example (annotated)") inside = true;
-    else if (inside && line == "```yaml") example = "\n";
-    else if (inside && !example.empty() && line == "```") done = true;
-    else if (!example.empty()) example += line + "\n";
+    if (!inside && line == "## Example (annotated)")
+      inside = true;
+    else if (inside && line == "```yaml")
+      example = "\n";
+    else if (inside && !example.empty() && line == "```")
+      done = true;
+    else if (!example.empty())
+      example += line + "\n";
   }
   REQUIRE(done);
   const auto scene = sim::parse_scene(example, "scenes.md", SACCADE_SOURCE_DIR "/configs/scenes");
