@@ -20,7 +20,7 @@ if(BUILD_TESTING)
   add_executable(saccade_drivers_tests ${CMAKE_SOURCE_DIR}/tests/doctest_main.cpp ${_driver_tests})
   target_include_directories(saccade_drivers_tests PRIVATE ${CMAKE_SOURCE_DIR}/plugins/io)
   target_link_libraries(saccade_drivers_tests PRIVATE saccade_core saccade_sim doctest::doctest
-    opencv_core opencv_imgproc opencv_imgcodecs opencv_calib3d PkgConfig::SNDFILE
+    opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio opencv_calib3d PkgConfig::SNDFILE
     nlohmann_json::nlohmann_json)
   # The round trip runs `saccade run` with the file writers of saccade_io (and saccade_io_pcl,
   # defined after this folder: checked once every folder is read).

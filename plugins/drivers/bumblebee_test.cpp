@@ -7,6 +7,7 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
 
 #include <cmath>
 
@@ -93,8 +94,9 @@ TEST_CASE("bumblebee file: image folders play back exactly; errors are clear") {
   fs::create_directories(dir / "L");
   fs::create_directories(dir / "R");
   for (size_t i = 0; i < calls.size(); ++i) {
-    REQUIRE(cv::imwrite((dir / "L" / ("l" + std::to_string(i) + ".png")).string(), mat_of(calls[i][0])));
-    REQUIRE(cv::imwrite((dir / "R" / ("r" + std::to_string(i) + ".png")).string(), mat_of(calls[i][1])));
+    const std::string name = std::to_string(i) + ".png";
+    REQUIRE(cv::imwrite((dir / "L" / name).string(), mat_of(calls[i][0])));
+    REQUIRE(cv::imwrite((dir / "R" / name).string(), mat_of(calls[i][1])));
   }
   auto file = h.make(kId, {{"backend", "file"}, {"left", (dir / "L").string()},
                            {"right", (dir / "R").string()}, {"calibration", (dir / "cal.yml").string()}});
@@ -114,4 +116,38 @@ TEST_CASE("bumblebee file: image folders play back exactly; errors are clear") {
                                       {"right", (dir / "R").string()},
                                       {"calibration", (dir / "bad.yml").string()}}),
                  "no 3x3 matrix 'M1'"));
+}
+
+TEST_CASE("bumblebee file: a side-by-side video is split into left and right halves") {
+  const fs::path dir = scratch_dir("bumblebee_video");
+  const fs::path video = dir / "pair.avi";
+  // Left dark, right bright, each with a gradient: a swap or a misplaced split shows.
+  cv::Mat left(48, 64, CV_8UC3), right(48, 64, CV_8UC3);
+  for (int y = 0; y < 48; ++y)
+    for (int x = 0; x < 64; ++x) {
+      left.at<cv::Vec3b>(y, x) = cv::Vec3b(uchar(40 + x / 2), uchar(40 + y / 2), 40);
+      right.at<cv::Vec3b>(y, x) = cv::Vec3b(200, uchar(180 + y / 3), uchar(170 + x / 3));
+    }
+  cv::Mat pair;
+  cv::hconcat(left, right, pair);
+  {
+    cv::VideoWriter writer(video.string(), cv::CAP_FFMPEG, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'),
+                           30, pair.size());
+    REQUIRE(writer.isOpened());
+    for (int k = 0; k < 3; ++k) writer.write(pair);
+  }
+  Harness h;
+  auto node = h.make(kId, {{"backend", "file"}, {"video", video.string()}, {"fps", "15"}});
+  const auto calls = run_all(*node);
+  REQUIRE(calls.size() == 3);
+  for (size_t i = 0; i < calls.size(); ++i) {
+    const cv::Mat l = mat_of(calls[i][0]), r = mat_of(calls[i][1]);
+    REQUIRE(l.size() == left.size());
+    REQUIRE(r.size() == right.size());
+    CHECK(cv::norm(l, left, cv::NORM_L1) / l.total() / 3 < 4.0);  // MJPG is lossy
+    CHECK(cv::norm(r, right, cv::NORM_L1) / r.total() / 3 < 4.0);
+    CHECK(calls[i][1]->timestamp_ns == std::llround(i * 1e9 / 15));
+    // No calibration: the 66° model (at 640×480) scaled to 64 pixels wide.
+    CHECK(calls[i][0].image()->intrinsics.fx == doctest::Approx(32.0 / std::tan(33.0 * kPi / 180)));
+  }
 }

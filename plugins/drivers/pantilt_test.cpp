@@ -139,7 +139,7 @@ TEST_CASE("pantilt: bad commands, limits and the device backend give clear error
 TEST_CASE("pantilt file: images and recorded states are played back") {
   const fs::path dir = scratch_dir("pantilt_file");
   for (int k = 0; k < 3; ++k)
-    REQUIRE(cv::imwrite((dir / ("img_" + std::to_string(k) + ".png")).string(),
+    REQUIRE(cv::imwrite((dir / (std::to_string(k) + ".png")).string(),
                         cv::Mat(24, 32, CV_8UC3, cv::Scalar(k, 2 * k, 3 * k))));
   write_text(dir / "states.jsonl",
              "{\"port\":\"vector\",\"timestamp_ns\":100,\"seq\":0,\"frame_id\":\"\",\"vector\":[1,2,0,0,0],\"names\":[\"pan\",\"tilt\",\"pan_speed\",\"tilt_speed\",\"moving\"]}\n"
