@@ -2,7 +2,7 @@
 # and laser, microphones, truth), linked into the driver plugins' `sim` backends. Not a plugin
 # itself. Sources: src/*.cpp; unit tests: src/*_test.cpp; benchmark: bench/sim_bench.cpp.
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d objdetect)
 pkg_check_modules(SAMPLERATE REQUIRED IMPORTED_TARGET samplerate)
 
 file(GLOB _sim_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
@@ -18,7 +18,7 @@ target_link_libraries(saccade_sim PUBLIC nlohmann_json::nlohmann_json)
 if(BUILD_TESTING)
   file(GLOB _sim_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*_test.cpp)
   add_executable(saccade_sim_tests ${CMAKE_SOURCE_DIR}/tests/doctest_main.cpp ${_sim_tests})
-  target_link_libraries(saccade_sim_tests PRIVATE saccade_sim doctest::doctest opencv_calib3d
+  target_link_libraries(saccade_sim_tests PRIVATE saccade_sim doctest::doctest opencv_calib3d opencv_objdetect
     PkgConfig::SNDFILE)
   target_compile_definitions(saccade_sim_tests PRIVATE
     SACCADE_SOURCE_DIR="${CMAKE_SOURCE_DIR}"

@@ -148,6 +148,19 @@ void rasterize(const PixelRect& r, const M3f& m, const V3f& o, const RayTable& r
   }
 }
 
+// The ray tests as function objects, so that rasterize() inlines them.
+#define SACCADE_SIM_HIT_FUNCTOR(Name, test)                                                    \
+  struct Name {                                                                                \
+    bool operator()(float ox, float oy, float oz, float dx, float dy, float dz, float near,     \
+                    float& t) const {                                                          \
+      return detail::test<float>(ox, oy, oz, dx, dy, dz, near, t);                             \
+    }                                                                                          \
+  };
+SACCADE_SIM_HIT_FUNCTOR(HitUnitBox, hit_unit_box)
+SACCADE_SIM_HIT_FUNCTOR(HitUnitCylinder, hit_unit_cylinder)
+SACCADE_SIM_HIT_FUNCTOR(HitUnitSphere, hit_unit_sphere)
+#undef SACCADE_SIM_HIT_FUNCTOR
+
 // Per-primitive data for the shading pass.
 struct Shading {
   M3f local_R_camera;  // unscaled local frame
@@ -200,14 +213,14 @@ void render_camera(const World& world, const PinholeCamera& camera, const Camera
     const V3f o = inv_half.cwiseProduct(s.camera_in_local);
     switch (p.shape) {
       case Primitive::Shape::box:
-        rasterize(rect, m, o, rays, i, out.depth, out.owner, detail::hit_unit_box<float>);
+        rasterize(rect, m, o, rays, i, out.depth, out.owner, HitUnitBox{});
         break;
       case Primitive::Shape::cylinder:
-        rasterize(rect, m, o, rays, i, out.depth, out.owner, detail::hit_unit_cylinder<float>);
+        rasterize(rect, m, o, rays, i, out.depth, out.owner, HitUnitCylinder{});
         break;
       case Primitive::Shape::ellipsoid:
       case Primitive::Shape::face_head:
-        rasterize(rect, m, o, rays, i, out.depth, out.owner, detail::hit_unit_sphere<float>);
+        rasterize(rect, m, o, rays, i, out.depth, out.owner, HitUnitSphere{});
         break;
     }
   }
@@ -262,8 +275,9 @@ void render_camera(const World& world, const PinholeCamera& camera, const Camera
   V3f to_light = scene ? (-scene->light_direction).normalized().cast<float>() : V3f(0, 0, 1);
   const float ambient = scene ? float(scene->ambient) : 0.35f;
   const float gain = float(world.light_gain);
-  const float inv_fx = float(1.0 / camera.fx);
+  const float inv_fx = float(1.0 / camera.fx), inv_fy = float(1.0 / camera.fy);
   const float max_distance = float(camera.max_distance);
+  const uint8_t* srgb = detail::srgb_table();
   for (int v = 0; v < H; ++v) {
     float* z = out.depth.ptr<float>(v);
     int32_t* w = out.owner.ptr<int32_t>(v);
@@ -285,12 +299,33 @@ void render_camera(const World& world, const PinholeCamera& camera, const Camera
       if (who < n) {
         const Primitive& p = world.primitives[who];
         const Shading& s = shading[who];
-        const V3f local = s.camera_in_local + t * (s.local_R_camera * dc);
+        const V3f dl = s.local_R_camera * dc;
+        const V3f local = s.camera_in_local + t * dl;
         const detail::Surface surface = detail::primitive_surface(p, local);
         normal = s.world_R_local * surface.normal;
-        const float cosine = std::abs(surface.normal.dot(s.local_R_camera * dc)) / dnorm;
+        const float cosine = std::abs(surface.normal.dot(dl)) / dnorm;
         footprint = t * dnorm * inv_fx / std::max(cosine, 0.2f);
-        albedo = detail::primitive_albedo(p, local, surface, footprint, s.image);
+        if (p.shape == Primitive::Shape::face_head) {
+          // Faces are small in the image and their features smaller: 2×2 supersampled albedo
+          // (sub-rays that miss the head keep the centre sample).
+          albedo = V3f::Zero();
+          const V3f inv_half = p.half.cwiseInverse().cast<float>();
+          const V3f o = inv_half.cwiseProduct(s.camera_in_local);
+          for (int k = 0; k < 4; ++k) {
+            const V3f sub(dc.x() + ((k & 1) ? 0.25f : -0.25f) * inv_fx,
+                          dc.y() + ((k & 2) ? 0.25f : -0.25f) * inv_fy, 1.f);
+            const V3f dl = s.local_R_camera * sub;
+            const V3f ds = inv_half.cwiseProduct(dl);
+            float ts;
+            V3f sample = local;
+            if (detail::hit_unit_sphere(o.x(), o.y(), o.z(), ds.x(), ds.y(), ds.z(), kNear, ts))
+              sample = s.camera_in_local + ts * dl;
+            albedo += detail::primitive_albedo(p, sample, surface, footprint, nullptr);
+          }
+          albedo *= 0.25f;
+        } else {
+          albedo = detail::primitive_albedo(p, local, surface, footprint, s.image);
+        }
         code = s.owner_code;
       } else {
         const int room = (who - n) / 2;
@@ -306,9 +341,9 @@ void render_camera(const World& world, const PinholeCamera& camera, const Camera
         code = detail::owner_code(owner);
       }
       const float light = (ambient + (1.f - ambient) * std::max(0.f, normal.dot(to_light))) * gain;
-      bgr[0] = detail::encode_srgb(albedo.z() * light);
-      bgr[1] = detail::encode_srgb(albedo.y() * light);
-      bgr[2] = detail::encode_srgb(albedo.x() * light);
+      bgr[0] = detail::encode_srgb(srgb, albedo.z() * light);
+      bgr[1] = detail::encode_srgb(srgb, albedo.y() * light);
+      bgr[2] = detail::encode_srgb(srgb, albedo.x() * light);
       w[u] = int32_t(code);
     }
   }

@@ -123,9 +123,9 @@ inline uint32_t owner_code(const Owner& owner) {
 // Linear [0, 1] → 8-bit sRGB through a table of kSrgbSteps entries.
 constexpr int kSrgbSteps = 8192;
 const uint8_t* srgb_table();
-inline uint8_t encode_srgb(float linear) {
+inline uint8_t encode_srgb(const uint8_t* table, float linear) {
   const float x = linear <= 0.f ? 0.f : (linear >= 1.f ? 1.f : linear);
-  return srgb_table()[int(x * float(kSrgbSteps - 1) + 0.5f)];
+  return table[int(x * float(kSrgbSteps - 1) + 0.5f)];
 }
 
 // Standard normal deviates from a Random stream, five per 64-bit draw: each 12-bit chunk

@@ -27,23 +27,23 @@ inline float smoothstep(float a, float b, float x) {
 }
 inline V3f mix(const V3f& a, const V3f& b, float t) { return a + (b - a) * t; }
 
+// floor() without the libm call (the baseline x86-64 target has no rounding instruction).
+inline int32_t fast_floor(float x) {
+  const int32_t i = int32_t(x);
+  return i - (x < float(i));
+}
 inline uint32_t hash2(int32_t x, int32_t y, uint32_t salt) {
-  uint32_t h = uint32_t(x) * 0x8da6b343u ^ uint32_t(y) * 0xd8163841u ^ (salt + 1u) * 0xcb1ab31fu;
-  h ^= h >> 13;
-  h *= 0x5bd1e995u;
-  h ^= h >> 15;
-  h *= 0x27d4eb2du;
-  h ^= h >> 16;
-  return h;
+  uint32_t h = uint32_t(x) * 0x27d4eb2du ^ uint32_t(y) * 0x165667b1u ^ salt * 0x9e3779b9u;
+  h = (h ^ (h >> 15)) * 0x2c1b3c6du;
+  return h ^ (h >> 12);
 }
 inline float lattice(int32_t x, int32_t y, uint32_t salt) {
   return float(hash2(x, y, salt) >> 8) * (1.0f / 16777216.0f);
 }
 // Value noise in [0, 1] with one lattice cell per unit and a C1 (smoothstep) interpolant.
 inline float value_noise(float x, float y, uint32_t salt) {
-  const float fx = std::floor(x), fy = std::floor(y);
-  const int32_t ix = int32_t(fx), iy = int32_t(fy);
-  float tx = x - fx, ty = y - fy;
+  const int32_t ix = fast_floor(x), iy = fast_floor(y);
+  float tx = x - float(ix), ty = y - float(iy);
   tx = tx * tx * (3.f - 2.f * tx);
   ty = ty * ty * (3.f - 2.f * ty);
   const float a = lattice(ix, iy, salt), b = lattice(ix + 1, iy, salt);
@@ -52,14 +52,20 @@ inline float value_noise(float x, float y, uint32_t salt) {
   return ab + (cd - ab) * ty;
 }
 // Weight of pattern detail of size `cell` (metres) sampled every `footprint` metres: 1 when the
-// detail spans three samples or more, 0 below 1.5.
+// detail spans four samples or more, 0 below two.
 inline float detail_weight(float cell, float footprint) {
   if (footprint <= 0.f) return 1.f;
-  return clamp01((cell / footprint - 1.5f) / 1.5f);
+  return clamp01((cell / footprint - 2.f) * 0.5f);
+}
+// A smooth periodic wave with period 1 in [-1, 1], shaped like sin(2πx) (a cubic on a
+// triangle wave): cheaper than sinf for per-pixel texture rings.
+inline float sine_like(float x) {
+  const float tri = 4.f * std::abs(x - float(fast_floor(x + 0.75f)) + 0.25f) - 1.f;
+  return tri * (1.5f - 0.5f * tri * tri);
 }
 // Box-filtered square wave with period 2 (value 1 on [2k+1, 2k+2)), filter width w.
 inline float square_integral(float x) {
-  const float k = std::floor(x * 0.5f);
+  const float k = float(fast_floor(x * 0.5f));
   return k + std::max(x - 2.f * k - 1.f, 0.f);
 }
 inline float filtered_square(float x, float w) {
@@ -69,7 +75,7 @@ inline float filtered_square(float x, float w) {
 }
 // Box-filtered pulse train: 1 on [kP, kP + m), filter width w (all in metres).
 inline float pulse_integral(float x, float period, float m) {
-  const float k = std::floor(x / period);
+  const float k = float(fast_floor(x / period));
   return k * m + std::min(x - k * period, m);
 }
 inline float filtered_pulse(float x, float period, float m, float w) {
@@ -160,9 +166,12 @@ V3f material_albedo(const Material& material, const V2f& uv, float footprint, ui
       float sum = 0.f, norm = 0.f, cell = scale, amplitude = 1.f;
       for (int octave = 0; octave < 4; ++octave) {
         const float w = detail_weight(cell, footprint);
-        if (w > 0.f)
-          sum += w * amplitude * (value_noise(u / cell, v / cell, salt + octave * 7919u) - 0.5f);
         norm += amplitude;
+        if (w <= 0.f) {  // finer octaves are below the footprint too
+          for (int rest = octave + 1; rest < 4; ++rest) norm += (amplitude *= 0.6f);
+          break;
+        }
+        sum += w * amplitude * (value_noise(u / cell, v / cell, salt + octave * 7919u) - 0.5f);
         cell *= 0.5f;
         amplitude *= 0.6f;
       }
@@ -180,8 +189,7 @@ V3f material_albedo(const Material& material, const V2f& uv, float footprint, ui
     }
     case TextureKind::wood: {
       const float phase = v / scale + 0.8f * value_noise(u / (6.f * scale), v / (2.f * scale), salt);
-      const float rings = detail_weight(0.5f * scale, footprint) * 0.5f *
-                          std::sin(6.2831853f * phase);
+      const float rings = detail_weight(0.5f * scale, footprint) * 0.5f * sine_like(phase);
       const float grain_cell = 0.25f * scale;
       const float grain = detail_weight(grain_cell, footprint) * 0.6f *
                           (value_noise(u / (8.f * grain_cell), v / grain_cell, salt + 1u) - 0.5f);
@@ -232,18 +240,21 @@ V3f face_albedo(const V3f& s, const V3f& skin, const V3f& hair) {
   };
   float shade = 1.f;
   // Eye sockets, eyes and brows.
-  shade *= 1.f - 0.60f * ellipse(0.38f, 0.04f, 0.24f, 0.15f);
+  shade *= 1.f - 0.85f * ellipse(0.38f, 0.04f, 0.28f, 0.15f);
   shade *= 1.f - 0.50f * ellipse(0.38f, 0.02f, 0.10f, 0.06f);
   const float brow = ellipse(0.38f, 0.22f, 0.26f, 0.06f);
   // Nose: a light bridge, shaded flanks, a dark line under the tip.
   const float bridge = (1.f - smoothstep(0.05f, 0.11f, ay)) * smoothstep(-0.40f, -0.30f, z) *
                        (1.f - smoothstep(0.10f, 0.18f, z));
-  shade *= 1.f + 0.22f * bridge;
+  shade *= 1.f + 0.40f * bridge;
   shade *= 1.f - 0.30f * (smoothstep(0.08f, 0.12f, ay) * (1.f - smoothstep(0.16f, 0.22f, ay))) *
                      smoothstep(-0.40f, -0.32f, z) * (1.f - smoothstep(-0.15f, -0.05f, z));
   shade *= 1.f - 0.45f * ellipse(0.f, -0.41f, 0.17f, 0.05f);
   // Mouth.
   shade *= 1.f - 0.60f * ellipse(0.f, -0.62f, 0.30f, 0.08f);
+  // Lighter cheeks under the eye band.
+  shade *= 1.f + 0.15f * (1.f - smoothstep(0.f, 0.3f, std::abs(z + 0.2f))) *
+                     (1.f - smoothstep(0.5f, 0.75f, ay)) * smoothstep(0.15f, 0.3f, ay);
   const V3f face = skin * shade;
   return mix(face, hair, 0.85f * brow);
 }
