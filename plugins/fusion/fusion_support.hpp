@@ -1,14 +1,15 @@
 // Shared steps of the fusion nodes: turning an input map into a clean float map of the output's
 // size (non-finite values → 0, resized), telling whether it carries anything (the paper skips
 // all-zero biases), combining two maps and normalizing the result to [0, 1].
-// The per-pixel steps are hand-written loops that find the range while they write: with
-// OpenCV each step would be three passes (operation, cv::minMaxLoc, scaling), and on 64×64 maps
-// the passes and calls cost more than the arithmetic.
+// The per-pixel steps are hand-written loops followed by a SIMD range pass for the next
+// normalization: on 64×64 maps OpenCV's calls (cv::multiply, cv::minMaxLoc, convertTo) cost
+// more than the arithmetic.
 #pragma once
 
 #include <saccade/opencv.hpp>
 #include <saccade/plugin.hpp>
 
+#include <opencv2/core/hal/intrin.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
@@ -46,11 +47,27 @@ struct Range {
   bool nonzero() const { return lo != 0.0f || hi != 0.0f; }
 };
 
+// Range of a map, with OpenCV's universal intrinsics: the compiler does not vectorize float
+// min/max reductions by itself (NaN and signed-zero rules), and cv::minMaxLoc costs more than
+// the pass on 64×64 maps.
 inline Range range_of(const cv::Mat& m) {
   Range r;
   for (int y = 0; y < m.rows; ++y) {
     const float* p = m.ptr<float>(y);
-    for (int x = 0; x < m.cols; ++x) r.add(p[x]);
+    int x = 0;
+#if CV_SIMD128
+    if (m.cols >= 4) {
+      cv::v_float32x4 lo = cv::v_load(p), hi = lo;
+      for (x = 4; x + 4 <= m.cols; x += 4) {
+        const cv::v_float32x4 v = cv::v_load(p + x);
+        lo = cv::v_min(lo, v);
+        hi = cv::v_max(hi, v);
+      }
+      r.add(cv::v_reduce_min(lo));
+      r.add(cv::v_reduce_max(hi));
+    }
+#endif
+    for (; x < m.cols; ++x) r.add(p[x]);
   }
   return r;
 }
@@ -58,17 +75,14 @@ inline Range range_of(const cv::Mat& m) {
 // Copies `in` into `out` (CV_32F, same size) with NaN and ±Inf replaced by 0.
 inline Range copy_finite(const ImageView& in, cv::Mat& out) {
   out.create(static_cast<int>(in.height()), static_cast<int>(in.width()), CV_32F);
-  Range r;
+  constexpr float finite_max = std::numeric_limits<float>::max();
   for (uint32_t y = 0; y < in.height(); ++y) {
     const float* s = in.row<float>(y);
     float* d = out.ptr<float>(static_cast<int>(y));
-    for (uint32_t x = 0; x < in.width(); ++x) {
-      const float v = std::isfinite(s[x]) ? s[x] : 0.0f;
-      d[x] = v;
-      r.add(v);
-    }
+    // |v| ≤ max is false for NaN and ±Inf; written without branches so that it vectorizes.
+    for (uint32_t x = 0; x < in.width(); ++x) d[x] = std::fabs(s[x]) <= finite_max ? s[x] : 0.0f;
   }
-  return r;
+  return range_of(out);
 }
 
 // Rescales `m` in place to [0, 1], given its range. max: negative values are clipped to 0,
@@ -111,30 +125,22 @@ inline bool prepare_input(const ImageView& in, cv::Size size, int interpolation,
 
 // acc = acc ⊙ f, returning the range of the result.
 inline Range multiply_into(cv::Mat& acc, const cv::Mat& f) {
-  Range r;
   for (int y = 0; y < acc.rows; ++y) {
     float* a = acc.ptr<float>(y);
     const float* b = f.ptr<float>(y);
-    for (int x = 0; x < acc.cols; ++x) {
-      a[x] *= b[x];
-      r.add(a[x]);
-    }
+    for (int x = 0; x < acc.cols; ++x) a[x] *= b[x];
   }
-  return r;
+  return range_of(acc);
 }
 
 // acc = keep · acc + w · f, returning the range of the result.
 inline Range add_weighted_into(cv::Mat& acc, float keep, const cv::Mat& f, float w) {
-  Range r;
   for (int y = 0; y < acc.rows; ++y) {
     float* a = acc.ptr<float>(y);
     const float* b = f.ptr<float>(y);
-    for (int x = 0; x < acc.cols; ++x) {
-      a[x] = keep * a[x] + w * b[x];
-      r.add(a[x]);
-    }
+    for (int x = 0; x < acc.cols; ++x) a[x] = keep * a[x] + w * b[x];
   }
-  return r;
+  return range_of(acc);
 }
 
 // Names for the `used` vector's elements, written into a vector packet's names block.

@@ -88,3 +88,23 @@ TEST_CASE("product: minmax normalization and negative values") {
   out = h.run(*raw, {h.map(m22(1, 2, 3, 4)), h.map(m22(5, 3, 3, 5))});
   CHECK(max_difference(mat_of(out[0]), m22(0, 0.2f, 0.4f, 1)) < 1e-6);
 }
+
+TEST_CASE("product: odd-sized random maps match the same steps done with OpenCV") {
+  Harness h;
+  auto node = h.make(kId);
+  for (const cv::Size size : {cv::Size(7, 3), cv::Size(1, 5), cv::Size(13, 9), cv::Size(64, 64)}) {
+    CAPTURE(size);
+    cv::Mat a(size, CV_32F), b(size, CV_32F), c(size, CV_32F);
+    cv::randu(a, 0.1, 2.0);
+    cv::randu(b, 0.1, 3.0);
+    cv::randu(c, 0.1, 1.0);
+    const auto by_max = [](const cv::Mat& m) {
+      double hi = 0;
+      cv::minMaxLoc(m, nullptr, &hi);
+      return cv::Mat(m / hi);
+    };
+    const cv::Mat expected = by_max(by_max(by_max(a).mul(by_max(b))).mul(by_max(c)));
+    auto out = h.run(*node, {h.map(a), h.map(b), h.map(c)});
+    CHECK(max_difference(mat_of(out[0]), expected) < 1e-6);
+  }
+}

@@ -90,3 +90,30 @@ TEST_CASE("weighted_sum: configuration mistakes are named") {
             .find("param 'weights': element 0") != std::string::npos);
   CHECK(h.create_error(kId, {{"weights", "[1.5]"}}).empty());
 }
+
+TEST_CASE("weighted_sum: odd-sized random maps match the same steps done with OpenCV") {
+  Harness h;
+  auto node = h.make(kId);  // weights 0.6, 0.6, 0.3
+  for (const cv::Size size : {cv::Size(7, 3), cv::Size(1, 5), cv::Size(13, 9), cv::Size(64, 64)}) {
+    CAPTURE(size);
+    std::vector<cv::Mat> maps(4);
+    for (auto& m : maps) {
+      m.create(size, CV_32F);
+      cv::randu(m, 0.0, 5.0);
+    }
+    const auto by_max = [](const cv::Mat& m) {
+      double hi = 0;
+      cv::minMaxLoc(m, nullptr, &hi);
+      return cv::Mat(m / hi);
+    };
+    cv::Mat expected = by_max(maps[0]);
+    const double weights[] = {0.6, 0.6, 0.3};
+    for (int k = 0; k < 3; ++k) {
+      cv::Mat sum;
+      cv::addWeighted(expected, 1.0, by_max(maps[size_t(k + 1)]), weights[k], 0.0, sum);
+      expected = by_max(sum);
+    }
+    auto out = h.run(*node, {h.map(maps[0]), h.map(maps[1]), h.map(maps[2]), h.map(maps[3])});
+    CHECK(max_difference(mat_of(out[0]), expected) < 1e-6);
+  }
+}
