@@ -199,6 +199,31 @@ TEST_CASE("audio: the cross-correlation lag of a speaking person equals the geom
   }
 }
 
+TEST_CASE("audio: the ITD follows a speaker walking across in front of the robot") {
+  Scene scene = empty_scene();
+  Person p = speaker(1.5, 0.0, 0.0, 3.0);
+  p.path[0].position = Vec2(1.5, -1.5);
+  p.path[0].yaw = kPi / 2;
+  Waypoint end = p.path[0];
+  end.t = 3.0;
+  end.position = Vec2(1.5, 1.5);
+  p.path.push_back(end);
+  scene.people.push_back(p);
+  MicrophoneRenderer r(scene, "microphones", model(false), 1);
+  for (double t : {0.6, 1.5, 2.4}) {
+    const Stereo s = render(r, uint64_t((t - 0.15) * kRate), uint32_t(0.3 * kRate));
+    REQUIRE(rms(s.left) > 0.002);  // the window holds speech, not a pause
+    const double itd_samples = hand_itd(mouth(scene, scene.people[0], t)) * kRate;
+    const double lag = correlation_peak_lag(s.left, s.right, 40);
+    MESSAGE("walking, t = " << t << " s: geometric ITD " << itd_samples << " samples, peak at "
+                            << lag);
+    CHECK(std::abs(lag - itd_samples) <= 1.0);
+    const auto a = r.arrivals(t);
+    REQUIRE(a.size() == 1);
+    CHECK(a[0].itd * kRate == doctest::Approx(itd_samples).epsilon(1e-9));
+  }
+}
+
 TEST_CASE("audio: amplitude falls as 1/r and matches the source level") {
   std::vector<double> levels;
   for (double distance : {1.0, 2.0}) {
