@@ -18,14 +18,14 @@ people:
       - {t: 0, at: [3.0, 3.6], yaw_deg: -90}     # living room, 1.4 m in front of the robot
       - {t: 9.0, at: [3.0, 3.6]}
       - {t: 10.5, at: [4.0, 3.0]}
-      - {t: 13.0, at: [5.7, 3.0]}                 # through D1, ahead of the robot
-      - {t: 15.5, at: [5.7, 4.5]}
-      - {t: 17.5, at: [7.0, 4.5]}                 # through D3
-      - {t: 20.5, at: [9.1, 4.7], yaw_deg: 180}   # kitchen: 1.1 m in front of the robot at 30 s
-      - {t: 66.0, at: [9.1, 4.7], yaw_deg: 180}   # leaves after the robot
-      - {t: 69.0, at: [7.0, 4.5]}
-      - {t: 71.5, at: [5.7, 4.5]}
-      - {t: 74.0, at: [5.7, 3.0]}
+      - {t: 13.0, at: [5.8, 3.0]}                 # through D1, ahead of the robot
+      - {t: 15.5, at: [5.8, 4.5]}
+      - {t: 17.5, at: [7.2, 4.5]}                 # through D3
+      - {t: 20.5, at: [9.3, 4.7], yaw_deg: 180}   # kitchen: 1.1 m in front of the robot at 30 s
+      - {t: 66.0, at: [9.3, 4.7], yaw_deg: 180}   # leaves after the robot
+      - {t: 69.0, at: [7.2, 4.5]}
+      - {t: 71.5, at: [5.8, 4.5]}
+      - {t: 74.0, at: [5.8, 3.0]}
       - {t: 76.5, at: [4.4, 3.0], yaw_deg: 180}   # living room: 1.4 m in front of the robot at 110 s
     head:
       - {t: 0, look_at: robot}

@@ -24,25 +24,25 @@ furniture:
   - {id: armchair, label: chair, center: [0.6, 3.8], size: [0.8, 0.8, 0.8], yaw_deg: 45,
      material: {color: "#9a3b2f", texture: {kind: noise, color2: "#5e2019", scale: 0.02, contrast: 0.3}}}
   # Hallway: the coat rack moved to the west side.
-  - {id: coat_rack, label: coat rack, shape: cylinder, center: [5.25, 7.6], size: [0.4, 0.4, 1.8],
+  - {id: coat_rack, label: coat rack, shape: cylinder, center: [5.35, 7.7], size: [0.4, 0.4, 1.8],
      material: {color: "#3b2b1f", texture: {kind: stripes, color2: "#8a6a4a", scale: 0.05}}}
-  - {id: shoe_cabinet, label: cabinet, center: [5.2, 1.0], size: [0.4, 1.0, 1.0], material: "#e8e4dc"}
+  - {id: shoe_cabinet, label: cabinet, center: [5.3, 1.0], size: [0.4, 1.0, 1.0], material: "#e8e4dc"}
   # Dining room: table turned by 90 degrees with its chairs; sideboard to the north wall.
-  - {id: dining_table, label: table, center: [2.2, 6.6], size: [1.8, 0.9, 0.75], yaw_deg: 90,
+  - {id: dining_table, label: table, center: [2.2, 6.7], size: [1.8, 0.9, 0.75], yaw_deg: 90,
      material: {color: "#8a5a34", texture: {kind: wood, color2: "#5a381e", scale: 0.06}}}
-  - {id: chair1, label: chair, center: [1.4, 6.2], size: [0.45, 0.45, 0.9], yaw_deg: -90, material: "#5a381e"}
-  - {id: chair2, label: chair, center: [1.4, 7.0], size: [0.45, 0.45, 0.9], yaw_deg: -90, material: "#5a381e"}
-  - {id: chair3, label: chair, center: [3.0, 6.2], size: [0.45, 0.45, 0.9], yaw_deg: 90, material: "#5a381e"}
-  - {id: chair4, label: chair, center: [3.0, 7.0], size: [0.45, 0.45, 0.9], yaw_deg: 90, material: "#5a381e"}
-  - {id: sideboard, label: cabinet, center: [3.0, 7.75], size: [1.6, 0.45, 0.9],
+  - {id: chair1, label: chair, center: [1.4, 6.3], size: [0.45, 0.45, 0.9], yaw_deg: -90, material: "#5a381e"}
+  - {id: chair2, label: chair, center: [1.4, 7.1], size: [0.45, 0.45, 0.9], yaw_deg: -90, material: "#5a381e"}
+  - {id: chair3, label: chair, center: [3.0, 6.3], size: [0.45, 0.45, 0.9], yaw_deg: 90, material: "#5a381e"}
+  - {id: chair4, label: chair, center: [3.0, 7.1], size: [0.45, 0.45, 0.9], yaw_deg: 90, material: "#5a381e"}
+  - {id: sideboard, label: cabinet, center: [3.0, 7.85], size: [1.6, 0.45, 0.9],
      material: {color: "#d8c8a8", texture: {kind: wood, color2: "#a8906a", scale: 0.08, contrast: 0.3}}}
-  - {id: dining_plant, label: plant, shape: cylinder, center: [4.6, 7.6], size: [0.5, 0.5, 1.2],
+  - {id: dining_plant, label: plant, shape: cylinder, center: [4.6, 7.7], size: [0.5, 0.5, 1.2],
      material: {color: "#2f6b2a", texture: {kind: noise, color2: "#163d12", scale: 0.03, contrast: 0.7}}}
   # Kitchen: the small table moved and turned.
-  - {id: counter_north, label: counter, center: [8.2, 7.7], size: [3.4, 0.6, 0.9],
+  - {id: counter_north, label: counter, center: [8.4, 7.8], size: [3.4, 0.6, 0.9],
      material: {color: "#e9e6df", texture: {kind: noise, color2: "#9b978e", scale: 0.01, contrast: 0.4}}}
-  - {id: counter_east, label: counter, center: [9.7, 5.2], size: [0.6, 2.4, 0.9],
+  - {id: counter_east, label: counter, center: [9.9, 5.2], size: [0.6, 2.4, 0.9],
      material: {color: "#e9e6df", texture: {kind: noise, color2: "#9b978e", scale: 0.01, contrast: 0.4}}}
-  - {id: fridge, label: fridge, center: [9.65, 3.45], size: [0.7, 0.7, 1.85], material: {color: "#f7f7f7", reflectance: 0.8}}
-  - {id: kitchen_table, label: table, center: [8.6, 6.1], size: [0.8, 0.8, 0.75], yaw_deg: 20, material: "#c9a97a"}
-  - {id: kitchen_bin, label: bin, shape: cylinder, center: [6.8, 3.3], size: [0.3, 0.3, 0.5], material: "#b0b4b8"}
+  - {id: fridge, label: fridge, center: [9.85, 3.45], size: [0.7, 0.7, 1.85], material: {color: "#f7f7f7", reflectance: 0.8}}
+  - {id: kitchen_table, label: table, center: [8.8, 6.1], size: [0.8, 0.8, 0.75], yaw_deg: 20, material: "#c9a97a"}
+  - {id: kitchen_bin, label: bin, shape: cylinder, center: [7.0, 3.3], size: [0.3, 0.3, 0.5], material: "#b0b4b8"}

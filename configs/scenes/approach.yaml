@@ -1,8 +1,9 @@
 # People approaching the robot, for system 2 (fuzzy interest from distance, angle and head
 # pose): a Bumblebee stereo camera on a pan-tilt unit, 1.2 m above the floor, in a 14 x 10 m
-# hall. Four people come from several distances (1.2 to 5 m) and angles (0, +45, -30, -60
-# degrees from the robot's heading), some looking at the robot, some away, with head turns over
-# time. Every surface is textured except where stereo should fail. Schema: docs/scenes.md.
+# hall. Four people come from several distances (1.2 to 5 m) and angles (0, +25, -12, -25
+# degrees from the robot's heading, all within the camera's view without panning), some
+# looking at the robot, some away, with head turns over time. Walls, floor and pillars are
+# textured so that stereo matching works. Schema: docs/scenes.md.
 #
 # The robot stands at (2, 5) facing +x, so a person at distance d and angle a (left positive)
 # stands at (2 + d cos a, 5 + d sin a); the positions below are computed that way.
@@ -38,7 +39,7 @@ furniture:
      material: {texture: {kind: image, image: textures/poster_abstract.png}}}
 
 people:
-  # Straight ahead, from 5 m to 1.2 m, looking at the robot; turns away and leaves at 22 s.
+  # Straight ahead, from 5 m to 1.2 m, looking at the robot; turns away and leaves at 10 s.
   - id: anna
     height: 1.68
     hair: "#2a1a10"
@@ -48,17 +49,18 @@ people:
       - {t: 0, at: [7.0, 5.0], yaw_deg: 180}
       - {t: 2.0, at: [7.0, 5.0]}
       - {t: 6.5, at: [3.2, 5.0], yaw_deg: 180}
-      - {t: 22.0, at: [3.2, 5.0], yaw_deg: 180}
-      - {t: 22.5, at: [3.2, 5.0], yaw_deg: 90}
-      - {t: 26.5, at: [3.6, 9.0]}
+      - {t: 10.0, at: [3.2, 5.0], yaw_deg: 180}
+      - {t: 10.5, at: [3.2, 5.0], yaw_deg: -90}
+      - {t: 11.0, at: [3.2, 5.0], yaw_deg: -70}
+      - {t: 15.5, at: [4.9, 0.8]}                     # out of view
     head:
       - {t: 0, look_at: robot}
-      - {t: 21.5, look_at: robot}
-      - {t: 22.5, yaw_deg: 0}
+      - {t: 9.5, look_at: robot}
+      - {t: 10.5, yaw_deg: 0}
     voice: {espeak: en+f2, pitch: 60}
     speech:
       - {start: 7.0, end: 9.0, text: "Hello, are you the new robot?"}
-  # From 4 m at +45 degrees to 2 m, first looking away (left), then at the robot, then away to
+  # From 4 m at +25 degrees to 2 m, first looking away (left), then at the robot, then away to
   # the other side, then slightly turned (about 25 degrees off the robot).
   - id: ben
     height: 1.85
@@ -67,9 +69,9 @@ people:
     shirt: {color: "#2e7d4f", texture: {kind: stripes, color2: "#10301e", scale: 0.03, contrast: 0.6}}
     trousers: "#4a3b2a"
     path:
-      - {t: 0, at: [4.83, 7.83], yaw_deg: -135}
-      - {t: 4.0, at: [4.83, 7.83]}
-      - {t: 7.5, at: [3.41, 6.41], yaw_deg: -135}
+      - {t: 0, at: [5.63, 6.69], yaw_deg: -155}
+      - {t: 4.0, at: [5.63, 6.69]}
+      - {t: 7.5, at: [3.81, 5.85], yaw_deg: -155}
     head:
       - {t: 0, yaw_deg: 60}
       - {t: 10.0, yaw_deg: 60}
@@ -78,7 +80,7 @@ people:
       - {t: 19.5, yaw_deg: -50, pitch_deg: 5}
       - {t: 25.0, yaw_deg: -50, pitch_deg: 5}
       - {t: 26.0, look_at: robot, yaw_deg: 25}
-  # From 5 m at -30 degrees to 1.5 m, looking near the robot (20 degrees off), then at it.
+  # From 5 m at -12 degrees to 1.5 m, looking near the robot (20 degrees off), then at it.
   - id: chen
     height: 1.72
     head_width: 0.15
@@ -86,16 +88,16 @@ people:
     shirt: "#f2c230"
     trousers: "#1f2f4f"
     path:
-      - {t: 0, at: [6.33, 2.5], yaw_deg: 150}
-      - {t: 10.0, at: [6.33, 2.5]}
-      - {t: 14.5, at: [3.30, 4.25], yaw_deg: 150}
+      - {t: 0, at: [6.89, 3.96], yaw_deg: 168}
+      - {t: 10.0, at: [6.89, 3.96]}
+      - {t: 14.5, at: [3.47, 4.69], yaw_deg: 168}
     head:
       - {t: 0, yaw_deg: -40, pitch_deg: 15}          # looking at the floor ahead
       - {t: 10.0, look_at: robot, yaw_deg: 20}
       - {t: 20.0, look_at: robot, yaw_deg: 20}
       - {t: 21.0, look_at: robot}
-  # At 4 m and -60 degrees facing north-east (away), turns her head to the robot at 16-18 s,
-  # walks to 2.5 m at 24-26 s and keeps looking at it.
+  # At 4 m and -25 degrees facing north (sideways), looking away; turns her head to the robot
+  # at 16-18 s, walks to 2.5 m at 24-26 s and keeps looking at it.
   - id: dana
     height: 1.60
     shoulder_width: 0.40
@@ -103,9 +105,9 @@ people:
     shirt: {color: "#6a4c93", texture: {kind: noise, color2: "#3a2a53", scale: 0.02, contrast: 0.4}}
     trousers: "#2b2b2b"
     path:
-      - {t: 0, at: [4.0, 1.54], yaw_deg: 60}
-      - {t: 24.0, at: [4.0, 1.54], yaw_deg: 60}
-      - {t: 26.0, at: [3.25, 2.84], yaw_deg: 120}
+      - {t: 0, at: [5.63, 3.31], yaw_deg: 90}
+      - {t: 24.0, at: [5.63, 3.31], yaw_deg: 90}
+      - {t: 26.0, at: [4.27, 3.94], yaw_deg: 155}
     head:
       - {t: 0, yaw_deg: -20}
       - {t: 16.0, yaw_deg: -20}

@@ -25,36 +25,40 @@ furniture:
      material: {color: "#5a2e2a", texture: {kind: noise, color2: "#3b1c1a", scale: 0.02, contrast: 0.3}}}
   - {id: sofa_back, label: sofa, center: [5.85, 2.8], size: [0.2, 2.0, 0.9],
      material: {color: "#5a2e2a", texture: {kind: noise, color2: "#3b1c1a", scale: 0.02, contrast: 0.3}}}
-  - {id: table, label: table, center: [1.7, 0.9], size: [1.2, 0.8, 0.75],
+  # Coffee table in front of the sofa (hides part of the seated person's legs).
+  - {id: table, label: table, center: [4.3, 2.2], size: [0.9, 0.5, 0.4],
      material: {color: "#7b5434", texture: {kind: wood, color2: "#4f331d", scale: 0.06}}}
-  - {id: shelf, label: shelf, center: [2.6, 4.8], size: [1.4, 0.35, 1.9],
+  - {id: shelf, label: shelf, center: [5.8, 4.5], size: [0.35, 0.9, 1.9],
      material: {color: "#3f3f46", texture: {kind: checker, color2: "#b8a27c", scale: 0.3, contrast: 0.6}}}
-  - {id: plant_pot, label: plant, shape: cylinder, center: [5.5, 0.5], size: [0.4, 0.4, 0.4],
+  - {id: plant_pot, label: plant, shape: cylinder, center: [5.5, 1.3], size: [0.4, 0.4, 0.4],
      material: "#8a4b2a"}
-  - {id: plant, label: plant, shape: cylinder, center: [5.5, 0.5, 0.4], size: [0.7, 0.7, 0.9],
+  - {id: plant, label: plant, shape: cylinder, center: [5.5, 1.3, 0.4], size: [0.7, 0.7, 0.9],
      material: {color: "#2f6b2a", texture: {kind: noise, color2: "#163d12", scale: 0.03, contrast: 0.7}}}
-  # Poster on the east wall, its picture facing into the room (-x).
-  - {id: poster, label: poster, center: [5.99, 1.1, 1.1], size: [0.02, 0.6, 0.8], image_face: -x,
+  # Poster on the east wall above the sofa, its picture facing into the room (-x).
+  - {id: poster, label: poster, center: [5.99, 3.1, 1.2], size: [0.02, 0.6, 0.8], image_face: -x,
      material: {texture: {kind: image, image: textures/poster_mountains.png}}}
 
 people:
-  # Walks across in front of the robot (about 2 m away) while talking, waits, walks back.
+  # Walks across in front of the robot (about 2.5 m away) while talking, waits facing it,
+  # walks back out of view.
   - id: walker
     height: 1.80
     shirt: {color: "#2f5fa8", texture: {kind: stripes, color2: "#e8e8e8", scale: 0.04, contrast: 0.5}}
     trousers: "#2b2b33"
     path:
-      - {t: 0.0, at: [3.0, 0.5], yaw_deg: 90}
-      - {t: 1.5, at: [3.0, 0.5]}
-      - {t: 5.5, at: [3.3, 4.2]}
-      - {t: 6.5, at: [3.3, 4.2], yaw_deg: 180}       # turns toward the robot
-      - {t: 9.0, at: [3.3, 4.2], yaw_deg: 180}
-      - {t: 13.0, at: [4.2, 0.7]}
+      - {t: 0.0, at: [3.0, 0.6], yaw_deg: 90}
+      - {t: 1.5, at: [3.0, 0.6]}
+      - {t: 4.5, at: [3.4, 3.5]}
+      - {t: 5.5, at: [3.4, 3.5], yaw_deg: -160}      # turns toward the robot
+      - {t: 9.0, at: [3.4, 3.5], yaw_deg: -160}
+      - {t: 9.6, at: [3.4, 3.5], yaw_deg: -90}
+      - {t: 12.5, at: [3.5, 0.8]}
     head:
       - {t: 0, yaw_deg: 0}
-      - {t: 6.5, look_at: robot}
+      - {t: 4.5, yaw_deg: 0}
+      - {t: 5.5, look_at: robot}
       - {t: 9.0, look_at: robot}
-      - {t: 10.0, yaw_deg: 0}
+      - {t: 9.6, yaw_deg: 0}
     voice: {espeak: en, pitch: 40, speed: 160, level_db: 62}
     speech:
       - {start: 2.0, end: 5.0, text: "Hello robot, can you see me walking past the table?"}
@@ -86,7 +90,7 @@ room_noise_db: 30
 
 robot:
   path:
-    - {t: 0, at: [0.8, 2.5], yaw_deg: 0}               # standing still, facing east
+    - {t: 0, at: [0.8, 2.5], yaw_deg: 10}              # standing still, facing east (a little north)
   mounts:
     xtion: {position: [0.05, 0, 1.1], pitch_deg: 8}
     microphones: {position: [0.05, 0, 1.1]}

@@ -1,6 +1,6 @@
 # Office and corridor for system 3 (bimodal laser attention): a SICK 3D scanner on a tilting
 # mount, 0.8 m above the floor, in a 5 x 4 m office whose open door leads into a 2 m wide
-# corridor. Chairs, a desk, a white rubbish bin among dark chairs (a reflectance and depth
+# corridor (0.1 m further east: the wall between them, see docs/scenes.md). Chairs, a desk, a white rubbish bin among dark chairs (a reflectance and depth
 # pop-out), the open door leaf, retroreflective signs (reflectance > 1) and a poster. The robot
 # stands still for several scans. Schema: docs/scenes.md.
 name: office_corridor
@@ -19,8 +19,8 @@ rooms:
       # East wall; seen from inside, its left end is the north end: opening y in [1.9, 2.8].
       - {wall: east, offset: 1.2, width: 0.9, height: 2.05, open: true}
   - label: corridor
-    min: [5, -3]
-    max: [7, 7]
+    min: [5.1, -3]
+    max: [7.1, 7]
     height: 2.7
     floor: {color: "#b7b2a6", texture: {kind: checker, color2: "#8f8a7e", scale: 0.5, contrast: 0.3}, reflectance: 0.45}
     ceiling: {color: "#efefef", reflectance: 0.8}
@@ -37,13 +37,13 @@ furniture:
      material: {color: "#23232a", reflectance: 0.08}}
   - {id: bin, label: bin, shape: cylinder, center: [3.3, 1.6], size: [0.32, 0.32, 0.45],
      material: {color: "#f5f5f5", reflectance: 0.9}}
-  - {id: corridor_bin, label: bin, shape: cylinder, center: [6.7, 5.5], size: [0.3, 0.3, 0.5],
+  - {id: corridor_bin, label: bin, shape: cylinder, center: [6.8, 5.5], size: [0.3, 0.3, 0.5],
      material: {color: "#3a5f3a", reflectance: 0.3}}
-  # The open door leaf, swung into the corridor around its hinge at (5, 2.8).
-  - {id: door_leaf, label: door, center: [5.47, 2.82], size: [0.9, 0.04, 2.05],
+  # The open door leaf, swung into the corridor around its hinge at (5.1, 2.8).
+  - {id: door_leaf, label: door, center: [5.57, 2.82], size: [0.9, 0.04, 2.05],
      material: {color: "#a87b4f", texture: {kind: wood, color2: "#7a5533", scale: 0.04}, reflectance: 0.5}}
   # Retroreflective signs: thin boxes on the walls, their face toward the room.
-  - {id: exit_sign, label: sign, center: [6.99, 2.35, 1.9], size: [0.02, 0.4, 0.2], image_face: -x,
+  - {id: exit_sign, label: sign, center: [7.09, 2.35, 1.9], size: [0.02, 0.4, 0.2], image_face: -x,
      material: {texture: {kind: image, image: textures/sign_exit.png}, reflectance: 4.0}}
   - {id: room_sign, label: sign, center: [4.99, 3.35, 1.45], size: [0.02, 0.3, 0.15], image_face: -x,
      material: {texture: {kind: image, image: textures/sign_room.png}, reflectance: 3.0}}

@@ -735,7 +735,48 @@ struct WallBox {
   double c0 = 0, c1 = 0;  // across (thickness)
   double top = 0;         // the room's ceiling
   const Material* material = nullptr;
+  int inward = 1;  // +1: the room is on the wall's +cross side
 };
+
+// Two rooms 0.1 m apart generate the same wall box twice, facing opposite ways. Where they
+// coincide each keeps the half toward its own room, so that both sides show their own room's
+// material (coincident faces would otherwise show either at random).
+std::vector<WallBox> share_walls(const std::vector<WallBox>& boxes) {
+  constexpr double eps = 1e-9;
+  std::vector<WallBox> out;
+  for (const WallBox& w : boxes) {
+    std::vector<std::pair<double, double>> shared;
+    std::vector<double> cuts = {w.a0, w.a1};
+    for (const WallBox& o : boxes) {
+      if (o.along != w.along || o.inward == w.inward) continue;
+      if (std::abs(o.c0 - w.c0) > eps || std::abs(o.c1 - w.c1) > eps) continue;
+      const double a0 = std::max(w.a0, o.a0), a1 = std::min(w.a1, o.a1);
+      if (a1 - a0 <= eps) continue;
+      shared.emplace_back(a0, a1);
+      cuts.push_back(a0);
+      cuts.push_back(a1);
+    }
+    std::sort(cuts.begin(), cuts.end());
+    cuts.erase(
+        std::unique(cuts.begin(), cuts.end(), [](double a, double b) { return b - a < eps; }),
+        cuts.end());
+    auto is_shared = [&](double a) {
+      return std::any_of(shared.begin(), shared.end(),
+                         [&](const auto& s) { return s.first < a && a < s.second; });
+    };
+    for (size_t i = 0; i + 1 < cuts.size();) {
+      const bool half = is_shared((cuts[i] + cuts[i + 1]) / 2);
+      size_t j = i + 1;
+      while (j + 1 < cuts.size() && is_shared((cuts[j] + cuts[j + 1]) / 2) == half) ++j;
+      WallBox piece = w;
+      piece.a0 = cuts[i], piece.a1 = cuts[j];
+      if (half) (w.inward > 0 ? piece.c0 : piece.c1) = (w.c0 + w.c1) / 2;
+      out.push_back(piece);
+      i = j;
+    }
+  }
+  return out;
+}
 
 // A door opening in world coordinates: it cuts every parallel generated wall it overlaps
 // (both walls where two rooms share a side).
@@ -765,14 +806,14 @@ void generate_walls(const std::vector<PlacedRoom>& rooms, std::vector<Solid>& wa
     };
     if (r.walls_auto) {
       // South and north run past the corners so that the four sides close the rectangle.
+      boxes.push_back({0, r.min.x() - t, r.max.x() + t, r.min.y() - t, r.min.y(), r.height,
+                       side_material(0), +1});
       boxes.push_back(
-          {0, r.min.x() - t, r.max.x() + t, r.min.y() - t, r.min.y(), r.height, side_material(0)});
+          {1, r.min.y(), r.max.y(), r.max.x(), r.max.x() + t, r.height, side_material(1), -1});
+      boxes.push_back({0, r.min.x() - t, r.max.x() + t, r.max.y(), r.max.y() + t, r.height,
+                       side_material(2), -1});
       boxes.push_back(
-          {1, r.min.y(), r.max.y(), r.max.x(), r.max.x() + t, r.height, side_material(1)});
-      boxes.push_back(
-          {0, r.min.x() - t, r.max.x() + t, r.max.y(), r.max.y() + t, r.height, side_material(2)});
-      boxes.push_back(
-          {1, r.min.y(), r.max.y(), r.min.x() - t, r.min.x(), r.height, side_material(3)});
+          {1, r.min.y(), r.max.y(), r.min.x() - t, r.min.x(), r.height, side_material(3), +1});
     }
     for (const Door& d : r.doors) {
       // `offset` is from the wall's left end as seen from inside the room, facing the wall.
@@ -805,7 +846,7 @@ void generate_walls(const std::vector<PlacedRoom>& rooms, std::vector<Solid>& wa
     }
   }
   constexpr double eps = 1e-9;
-  for (const WallBox& w : boxes) {
+  for (const WallBox& w : share_walls(boxes)) {
     // Split the wall at every opening edge; each piece is open up to the highest opening over it.
     std::vector<const Opening*> cutting;
     std::vector<double> cuts = {w.a0, w.a1};

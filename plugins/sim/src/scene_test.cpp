@@ -258,6 +258,40 @@ TEST_CASE("a door on a shared side opens both rooms' walls") {
   CHECK(blocked(walls, 3.95, 1.0, 1.0));
   CHECK(blocked(walls, 4.05, 1.0, 1.0));
   CHECK(blocked(walls, 4.05, 2.0, 2.3));  // lintel
+
+  // Rooms 0.1 m apart (the wall thickness): the two walls would coincide; each keeps the half
+  // toward its own room (A: x 4.0 .. 4.05, B: 4.05 .. 4.1), with its room's material, and
+  // neither enters a room.
+  const auto apart =
+      sim::parse_scene(kRobot +
+                           "rooms:\n"
+                           "  - {label: a, min: [0, 0], max: [4, 3], walls: [1, 0, 0],\n"
+                           "     doors: [{wall: east, offset: 0.5, width: 1}]}\n"
+                           "  - {label: b, min: [4.1, 0], max: [7, 3], walls: [0, 0, 1]}\n",
+                       "s.yaml", ".");
+  const auto apart_walls = walls_of(apart);
+  CHECK(has_extent(apart_walls, {4.0, 4.05, 0, 1.5, 0, 2.6}));
+  CHECK(has_extent(apart_walls, {4.0, 4.05, 1.5, 2.5, 2.0, 2.6}));
+  CHECK(has_extent(apart_walls, {4.0, 4.05, 2.5, 3, 0, 2.6}));
+  CHECK(has_extent(apart_walls, {4.05, 4.1, 0, 1.5, 0, 2.6}));
+  CHECK(has_extent(apart_walls, {4.05, 4.1, 1.5, 2.5, 2.0, 2.6}));
+  CHECK(has_extent(apart_walls, {4.05, 4.1, 2.5, 3, 0, 2.6}));
+  for (const auto& s : apart.solids) {
+    const Extent e = extent(s);
+    if (std::abs(e.x0 - 4.0) < 1e-9 && std::abs(e.x1 - 4.05) < 1e-9)
+      CHECK(s.material.color.x() == 1.0);
+    if (std::abs(e.x0 - 4.05) < 1e-9 && std::abs(e.x1 - 4.1) < 1e-9)
+      CHECK(s.material.color.z() == 1.0);
+  }
+  // The north and south walls coincide nowhere: still whole, 0.1 m thick.
+  CHECK(has_extent(apart_walls, {-0.1, 4.1, 3, 3.1, 0, 2.6}));
+  CHECK(has_extent(apart_walls, {4.0, 7.1, -0.1, 0, 0, 2.6}));
+  CHECK(apart_walls.size() == 12);  // per room: three whole sides, the shared one in three pieces
+  for (double y = 0.05; y < 3; y += 0.1) {
+    CHECK_FALSE(blocked(apart_walls, 3.99, y, 1.0));
+    CHECK_FALSE(blocked(apart_walls, 4.11, y, 1.0));
+  }
+  for (double x = 3.95; x <= 4.15; x += 0.01) CHECK_FALSE(blocked(apart_walls, x, 2.0, 1.0));
 }
 
 TEST_CASE("relative paths resolve against the scene file's folder; base files inherit") {
@@ -365,6 +399,13 @@ std::pair<double, std::string> clearance(const sim::Scene& scene, const sim::Vec
   return nearest;
 }
 
+// In a room, or in the 0.1 m between two rooms' floors (a doorway through a shared wall).
+bool near_a_room(const sim::Scene& scene, const sim::Vec2& p) {
+  return std::any_of(scene.rooms.begin(), scene.rooms.end(), [&](const sim::Room& r) {
+    return (p - p.cwiseMax(r.min).cwiseMin(r.max)).norm() <= 0.1 + 1e-9;
+  });
+}
+
 TEST_CASE("every scene in configs/scenes loads") {
   const fs::path dir = fs::path(SACCADE_SOURCE_DIR) / "configs" / "scenes";
   std::vector<fs::path> files;
@@ -386,7 +427,7 @@ TEST_CASE("every scene in configs/scenes loads") {
       const auto [robot_gap, robot_obstacle] = clearance(scene, robot);
       CAPTURE(robot_obstacle);
       CHECK(robot_gap >= 0.25);
-      CHECK(sim::room_at(scene, robot) != nullptr);
+      CHECK(near_a_room(scene, robot));
       for (const auto& person : scene.people) {
         const auto state = sim::person_at(scene, person, t);
         if (state.sitting) continue;
@@ -394,7 +435,7 @@ TEST_CASE("every scene in configs/scenes loads") {
         CAPTURE(person.id);
         CAPTURE(obstacle);
         CHECK(gap >= 0.15);
-        CHECK(sim::room_at(scene, state.position.head<2>()) != nullptr);
+        CHECK(near_a_room(scene, state.position.head<2>()));
         CHECK((state.position.head<2>() - robot).norm() >= 0.6);
       }
     }
