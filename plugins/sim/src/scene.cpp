@@ -27,6 +27,7 @@ namespace fs = std::filesystem;
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kWallThickness = 0.1;
 constexpr double kDoorLeafThickness = 0.04;
+constexpr double kSillHeight = 0.005;
 
 double radians(double degrees) { return degrees * kPi / 180.0; }
 
@@ -795,7 +796,7 @@ Solid box_solid(int along, double a0, double a1, double c0, double c1, double z0
 }
 
 void generate_walls(const std::vector<PlacedRoom>& rooms, std::vector<Solid>& walls,
-                    std::vector<Solid>& doors) {
+                    std::vector<Solid>& doors, std::vector<Solid>& sills) {
   const double t = kWallThickness;
   std::vector<WallBox> boxes;
   std::vector<Opening> openings;
@@ -834,6 +835,14 @@ void generate_walls(const std::vector<PlacedRoom>& rooms, std::vector<Solid>& wa
       }
       o.c0 = line - t, o.c1 = line + t;
       openings.push_back(o);
+      // A sill over the wall's footprint: between rooms 0.1 m apart there is no floor, and the
+      // renderer shows black where no room is.
+      Solid sill = box_solid(o.along, o.a0, o.a1, std::min(line, line + outward * t),
+                             std::max(line, line + outward * t), 0.0, kSillHeight);
+      sill.label = "threshold";
+      sill.material = r.floor;
+      sill.truth = false;
+      sills.push_back(sill);
       if (!d.open) {
         const double mid = line + outward * t / 2;
         Solid leaf = box_solid(o.along, o.a0, o.a1, mid - kDoorLeafThickness / 2,
@@ -932,14 +941,16 @@ Scene finish(Draft&& draft, const std::string& file) {
 
   std::set<std::string> taken;
   for (const auto& [id, where] : seen) taken.insert(id);
-  std::vector<Solid> walls, doors;
-  generate_walls(draft.rooms, walls, doors);
+  std::vector<Solid> walls, doors, sills;
+  generate_walls(draft.rooms, walls, doors, sills);
   for (auto& f : draft.furniture) scene.solids.push_back(std::move(f.solid));
   name_solids(scene.solids, taken);
   name_solids(walls, taken, "wall");
   name_solids(doors, taken, "door");
+  name_solids(sills, taken, "sill");
   scene.solids.insert(scene.solids.end(), walls.begin(), walls.end());
   scene.solids.insert(scene.solids.end(), doors.begin(), doors.end());
+  scene.solids.insert(scene.solids.end(), sills.begin(), sills.end());
 
   int person_number = 1;
   for (auto& p : draft.people) {

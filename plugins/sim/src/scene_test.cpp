@@ -234,6 +234,16 @@ TEST_CASE("walls are generated outside the room and split around a door") {
   CHECK(d.y0 == doctest::Approx(-0.07));
   CHECK(d.y1 == doctest::Approx(-0.03));
   CHECK(d.z1 == doctest::Approx(2.0));
+  // Each door has a 5 mm sill over its own wall's footprint, in the room's floor material.
+  std::vector<Extent> sills;
+  for (const auto& s : scene.solids)
+    if (s.label == "threshold") {
+      CHECK_FALSE(s.truth);
+      sills.push_back(extent(s));
+    }
+  CHECK(sills.size() == 2);
+  CHECK(has_extent(sills, {1, 2, 3, 3.1, 0, 0.005}));
+  CHECK(has_extent(sills, {2.2, 3.0, -0.1, 0, 0, 0.005}));
 }
 
 TEST_CASE("a door on a shared side opens both rooms' walls") {
@@ -395,7 +405,8 @@ double footprint_distance(const sim::Solid& s, const sim::Vec2& p) {
 std::pair<double, std::string> clearance(const sim::Scene& scene, const sim::Vec2& p) {
   std::pair<double, std::string> nearest{1e9, ""};
   for (const auto& s : scene.solids)
-    if (s.center.z() < 0.3) nearest = std::min(nearest, {footprint_distance(s, p), s.id});
+    if (s.center.z() < 0.3 && s.label != "threshold")  // 5 mm door sills are crossed
+      nearest = std::min(nearest, {footprint_distance(s, p), s.id});
   return nearest;
 }
 
@@ -483,7 +494,7 @@ TEST_CASE("the annotated example in docs/scenes.md loads") {
   REQUIRE(done);
   const auto scene = sim::parse_scene(example, "scenes.md", SACCADE_SOURCE_DIR "/configs/scenes");
   CHECK(scene.name == "example");
-  CHECK(scene.solids.size() == 3 + 6);  // three pieces; north and south whole, east in three
+  CHECK(scene.solids.size() == 3 + 6 + 1);  // three pieces; walls: east in three; one sill
   CHECK(scene.solids[0].id == "box1");
   CHECK(scene.people.at(0).head.at(1).look_at_robot);
   CHECK(scene.rooms.at(0).walls.texture.kind == sim::TextureKind::noise);
