@@ -117,14 +117,17 @@ class EnergyGate : public Node {
     double loudest_energy = -1;
     int64_t loudest_ns = 0;
     int64_t first_passing_ns = 0;
+    const size_t energies_before = energies_.size();
     if (passing_.size() < buffers * buffer_samples) passing_.resize(buffers * buffer_samples);
     for (uint64_t b = 0; b < buffers; ++b) {
       copy_frames(in, b * buffer_frames_, buffer_frames_, scratch_.data());
       double sum = 0;
       for (size_t i = 0; i < buffer_samples; ++i) sum += double(scratch_[i]) * scratch_[i];
       const double energy = sum / double(buffer_samples);
-      if (!std::isfinite(energy))
+      if (!std::isfinite(energy)) {
+        energies_.resize(energies_before);  // an error leaves no trace of this call
         throw Error(SACCADE_ERROR_BAD_INPUT, "input 'audio': non-finite samples (NaN or Inf)");
+      }
       const int64_t start_ns = frame_time_ns(in, b * buffer_frames_);
       if (energy > loudest_energy) {
         loudest_energy = energy;
@@ -171,14 +174,17 @@ class EnergyGate : public Node {
 
  private:
   void configure(const AudioBlocks& blocks) {
-    rate_ = blocks.sample_rate;
-    channels_ = blocks.channels;
-    buffer_frames_ = std::max<uint64_t>(1, std::llround(rate_ * buffer_ms_ / 1000.0));
-    if (buffer_frames_ > (1u << 26))
+    const uint64_t frames =
+        std::max<uint64_t>(1, std::llround(blocks.sample_rate * buffer_ms_ / 1000.0));
+    if (frames * blocks.channels > (1u << 26))
       throw Error(SACCADE_ERROR_BAD_INPUT,
                   "input 'audio': param 'buffer_ms' = " + number(buffer_ms_) + " ms at " +
-                      std::to_string(rate_) + " Hz makes buffers of " +
-                      std::to_string(buffer_frames_) + " frames, more than 2^26");
+                      std::to_string(blocks.sample_rate) + " Hz and " +
+                      std::to_string(blocks.channels) + " channels makes buffers of more "
+                      "than 2^26 samples");
+    rate_ = blocks.sample_rate;
+    channels_ = blocks.channels;
+    buffer_frames_ = frames;
     const size_t samples = size_t(buffer_frames_) * channels_;
     scratch_.assign(samples, 0.0f);
     carry_.assign(samples, 0.0f);
@@ -220,6 +226,7 @@ class EnergyGate : public Node {
     }
     return later(carry_start_ns_, frame);
   }
+
   void report_calibration() const {
     if (energies_.empty()) {
       info("energy_gate calibration: no complete buffer seen");

@@ -189,4 +189,15 @@ TEST_CASE("energy_gate: non-finite samples and empty audio") {
   // Still usable.
   CHECK(node->process({{h.audio(stereo_buffer(0.1f, 0.1f), kRate, 2)}}, 0).status ==
         SACCADE_OK);
+
+  // A failed call leaves no trace: its good first buffer is not counted by the calibration.
+  auto calibrating = h.make(kId, {{"calibrate", "true"}});
+  CHECK_THROWS_AS(calibrating->process({{h.audio(concat({stereo_buffer(0.1f, 0.1f), bad}),
+                                                 kRate, 2)}},
+                                       0),
+                  saccade::host::NodeError);
+  CHECK(calibrating->process({{h.audio(stereo_buffer(0.2f, 0.2f), kRate, 2)}}, 0).status ==
+        SACCADE_OK);
+  calibrating->stop();
+  CHECK(contains(h.logs.back(), "calibration over 1 buffers"));
 }
