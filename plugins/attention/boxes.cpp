@@ -197,19 +197,31 @@ class Boxes : public Node {
     }
     const int n = cv::connectedComponents(mask_, labels_, connectivity_, CV_32S);
     areas_.assign(size_t(std::max(n - 1, 0)), Area{map.cols, map.rows, -1, -1, 0, 0.0, 0.0f});
+    // Run by run along each row: one update of the component per run, not per pixel.
     for (int y = 0; y < map.rows; ++y) {
       const float* s = map.ptr<float>(y);
       const int* l = labels_.ptr<int>(y);
-      for (int x = 0; x < map.cols; ++x) {
-        if (l[x] == 0) continue;
-        Area& a = areas_[size_t(l[x] - 1)];
-        a.x0 = std::min(a.x0, x);
+      for (int x = 0; x < map.cols;) {
+        const int label = l[x];
+        if (label == 0) {
+          ++x;
+          continue;
+        }
+        const int start = x;
+        double sum = 0;
+        float peak = 0;
+        for (; x < map.cols && l[x] == label; ++x) {
+          sum += s[x];
+          peak = std::max(peak, s[x]);
+        }
+        Area& a = areas_[size_t(label - 1)];
+        a.x0 = std::min(a.x0, start);
+        a.x1 = std::max(a.x1, x - 1);
         a.y0 = std::min(a.y0, y);
-        a.x1 = std::max(a.x1, x);
         a.y1 = std::max(a.y1, y);
-        ++a.area;
-        a.sum += s[x];
-        a.peak = std::max(a.peak, s[x]);
+        a.area += x - start;
+        a.sum += sum;
+        a.peak = std::max(a.peak, peak);
       }
     }
     for (size_t k = 0; k < areas_.size(); ++k)

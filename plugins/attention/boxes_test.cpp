@@ -2,6 +2,8 @@
 // extents, means and peaks; ranking, scaling, min_area, connectivity, empty maps.
 #include "test_support.hpp"
 
+#include <opencv2/imgproc.hpp>
+
 #include <limits>
 
 using namespace saccade::test;
@@ -137,4 +139,41 @@ TEST_CASE("boxes: empty, all-zero and non-finite maps give no boxes") {
   REQUIRE(out[0].objects()->count == 2);
   check_box(item(out[0], 0), 2, 0, 1, 1);
   check_box(item(out[0], 1), 4, 0, 1, 1);
+}
+
+TEST_CASE("boxes: random maps match cv::connectedComponentsWithStats and cv::mean") {
+  Harness h;
+  auto node = h.make(kId);
+  for (unsigned seed = 1; seed <= 5; ++seed) {
+    CAPTURE(seed);
+    cv::Mat map(37, 53, CV_32F);
+    cv::RNG(seed).fill(map, cv::RNG::UNIFORM, 0.0, 1.0);
+    cv::GaussianBlur(map, map, cv::Size(0, 0), 2.0);
+    double hi = 0;
+    cv::minMaxLoc(map, nullptr, &hi);
+    cv::Mat mask, labels, stats, centroids;
+    cv::compare(map, 0.5 * hi, mask, cv::CMP_GE);
+    const int n = cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8, CV_32S);
+    auto out = h.run(*node, {h.map(map)});
+    REQUIRE(out[0].objects()->count == uint32_t(n - 1));
+    // Every expected component appears once, with OpenCV's box and area and cv::mean's mean.
+    int matched = 0;
+    for (int k = 1; k < n; ++k) {
+      const cv::Scalar mean = cv::mean(map, labels == k);
+      for (uint32_t i = 0; i < out[0].objects()->count; ++i) {
+        const saccade_object_t& o = item(out[0], i);
+        if (o.box[0] != stats.at<int>(k, cv::CC_STAT_LEFT) ||
+            o.box[1] != stats.at<int>(k, cv::CC_STAT_TOP))
+          continue;
+        CHECK(o.box[2] == stats.at<int>(k, cv::CC_STAT_WIDTH));
+        CHECK(o.box[3] == stats.at<int>(k, cv::CC_STAT_HEIGHT));
+        CHECK(attribute(o, "area") == stats.at<int>(k, cv::CC_STAT_AREA));
+        CHECK(o.score == doctest::Approx(mean[0]).epsilon(1e-5));
+        ++matched;
+      }
+    }
+    CHECK(matched == n - 1);
+    for (uint32_t i = 1; i < out[0].objects()->count; ++i)
+      CHECK(item(out[0], i - 1).score >= item(out[0], i).score);
+  }
 }
