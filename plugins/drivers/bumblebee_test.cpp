@@ -77,12 +77,14 @@ TEST_CASE("bumblebee sim: the right image is the left one shifted by f·b/Z on a
   // A patch of the wall between the crate (left) and the walker (right), below the ceiling
   // (which the camera at 1.3 m sees above row 77), matched along its rows by OpenCV.
   const cv::Rect patch(130, 85, 24, 16);
+  // Search disparities 0..20 px, as a stereo matcher would.
+  const int search = 20;
+  const cv::Mat strip = right(cv::Rect(patch.x - search, patch.y, patch.width + search, patch.height));
   cv::Mat score;
-  cv::matchTemplate(right.rowRange(patch.y, patch.y + patch.height), left(patch), score,
-                    cv::TM_SQDIFF);
+  cv::matchTemplate(strip, left(patch), score, cv::TM_SQDIFF);
   cv::Point best;
   cv::minMaxLoc(score, nullptr, nullptr, &best, nullptr);
-  CHECK(double(patch.x - best.x) == doctest::Approx(expected).epsilon(0.5 / expected));
+  CHECK(double(search - best.x) == doctest::Approx(expected).epsilon(0.5 / expected));
 }
 
 TEST_CASE("bumblebee file: image folders play back exactly; errors are clear") {

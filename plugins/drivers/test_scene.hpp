@@ -17,7 +17,7 @@ rooms:
     min: [0, -3]
     max: [8, 3]
     floor: {color: "#8a6a4a", texture: {kind: wood, color2: "#5a3a20", scale: 0.1}}
-    walls: {color: [0.7, 0.7, 0.65], texture: noise}
+    walls: {color: [0.7, 0.7, 0.65], texture: {kind: noise, color2: [0.1, 0.1, 0.1], scale: 0.1, contrast: 0.9}}
 furniture:
   - {id: crate, label: box, center: [3, 1.2], size: [0.6, 0.6, 0.8],
      material: {color: "#3060a0", texture: checker, reflectance: 0.8}}
