@@ -2,13 +2,15 @@
 // images of a World, and the structured-light depth noise model (DEPTH16 in millimetres).
 //
 // Rendering is in two passes. The visibility pass takes each primitive in turn, projects its
-// bounding box (clipped to the near plane) to a pixel rectangle and ray-casts only those pixels
+// bounding box (clipped to the near plane) to per-row pixel spans and ray-casts only those pixels
 // into a z-buffer, in float and in the primitive's scaled local frame, where the test is against
 // a unit box, cylinder or sphere; floor and ceiling planes cover the whole frame. The shading
 // pass then computes surface, albedo and Lambert shading once per pixel for the visible surface.
 // Per-pixel ray directions (x, y slopes, z = 1, so the ray parameter is the depth) are built once
 // per image size and intrinsics and shared.
 #include "render_detail.hpp"
+
+#include <opencv2/imgproc.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -77,25 +79,30 @@ std::shared_ptr<const RayTable> ray_table(const PinholeCamera& c) {
   return table;
 }
 
-struct PixelRect {
-  int u0 = 0, u1 = 0, v0 = 0, v1 = 0;  // [u0, u1) × [v0, v1)
-  bool empty() const { return u0 >= u1 || v0 >= v1; }
+// The pixels a primitive may cover: per row r in [v0, v1) the columns [u0[r - v0], u1[r - v0]),
+// from the convex hull of its bounding box projected after clipping to z >= near (with a pixel
+// of margin). Walls that pass beside the camera cover a wedge of the image, not its rectangle.
+struct PixelSpans {
+  int v0 = 0, v1 = 0;
+  std::vector<int> u0, u1;
+  bool empty() const { return v0 >= v1; }
 };
 
-// Pixel rectangle covering the primitive's bounding box clipped to z >= near.
-PixelRect projected_rect(const Iso3& camera_T_local, const Vec3& half, const PinholeCamera& c) {
+void projected_spans(const Iso3& camera_T_local, const Vec3& half, const PinholeCamera& c,
+                     PixelSpans& spans) {
+  spans.v0 = spans.v1 = 0;
   Vec3 corners[8];
   for (int k = 0; k < 8; ++k)
     corners[k] = camera_T_local * Vec3((k & 1) ? half.x() : -half.x(),
                                        (k & 2) ? half.y() : -half.y(),
                                        (k & 4) ? half.z() : -half.z());
-  double umin = std::numeric_limits<double>::infinity(), umax = -umin, vmin = umin, vmax = -umin;
-  bool any = false;
+  std::vector<cv::Point2f> points;  // float: what cv::convexHull takes
+  points.reserve(20);
   auto add = [&](const Vec3& p) {
-    const double u = c.fx * p.x() / p.z() + c.cx, v = c.fy * p.y() / p.z() + c.cy;
-    umin = std::min(umin, u), umax = std::max(umax, u);
-    vmin = std::min(vmin, v), vmax = std::max(vmax, v);
-    any = true;
+    // Clamped far outside the image so that float keeps sub-pixel precision inside it.
+    const double u = std::clamp(c.fx * p.x() / p.z() + c.cx, -1e6, 1e6);
+    const double v = std::clamp(c.fy * p.y() / p.z() + c.cy, -1e6, 1e6);
+    points.emplace_back(float(u), float(v));
   };
   for (int k = 0; k < 8; ++k) {
     if (corners[k].z() >= kNear) add(corners[k]);
@@ -111,32 +118,58 @@ PixelRect projected_rect(const Iso3& camera_T_local, const Vec3& half, const Pin
       }
     }
   }
-  PixelRect r;
-  if (!any) return r;
-  auto clampi = [](double x, int lo, int hi) {
-    if (!(x > lo)) return lo;  // also NaN
-    if (x > hi) return hi;
-    return int(x);
-  };
-  r.u0 = clampi(std::floor(umin) - 1, 0, c.width);
-  r.u1 = clampi(std::ceil(umax) + 2, 0, c.width);
-  r.v0 = clampi(std::floor(vmin) - 1, 0, c.height);
-  r.v1 = clampi(std::ceil(vmax) + 2, 0, c.height);
-  return r;
+  if (points.empty()) return;
+  double vmin = INFINITY, vmax = -INFINITY;
+  for (const auto& p : points) vmin = std::min(vmin, double(p.y)), vmax = std::max(vmax, double(p.y));
+  spans.v0 = int(std::clamp(std::floor(vmin) - 1.0, 0.0, double(c.height)));
+  spans.v1 = int(std::clamp(std::ceil(vmax) + 2.0, 0.0, double(c.height)));
+  if (spans.empty()) return;
+  std::vector<cv::Point2f> hull;
+  cv::convexHull(points, hull);
+  const int rows = spans.v1 - spans.v0;
+  spans.u0.assign(rows, c.width);
+  spans.u1.assign(rows, 0);
+  const size_t n = hull.size();
+  for (int r = 0; r < rows; ++r) {
+    // x extent of the hull within the band of rows v ± 1.5 (its boundary there is made of
+    // clipped hull edges, the hull being convex).
+    const double y0 = spans.v0 + r - 1.5, y1 = spans.v0 + r + 1.5;
+    double xmin = INFINITY, xmax = -INFINITY;
+    for (size_t e = 0; e < n; ++e) {
+      const cv::Point2d a = hull[e], b = hull[(e + 1) % n];
+      double ta = 0.0, tb = 1.0;  // clip a→b to y0 <= y <= y1
+      const double dy = b.y - a.y;
+      if (std::abs(dy) < 1e-12) {
+        if (a.y < y0 || a.y > y1) continue;
+      } else {
+        double s0 = (y0 - a.y) / dy, s1 = (y1 - a.y) / dy;
+        if (s0 > s1) std::swap(s0, s1);
+        ta = std::max(ta, s0), tb = std::min(tb, s1);
+        if (ta > tb) continue;
+      }
+      const double xa = a.x + ta * (b.x - a.x), xb = a.x + tb * (b.x - a.x);
+      xmin = std::min({xmin, xa, xb}), xmax = std::max({xmax, xa, xb});
+    }
+    if (n == 1) xmin = xmax = hull[0].x;
+    if (!(xmin <= xmax)) continue;
+    spans.u0[r] = int(std::clamp(std::floor(xmin) - 1.0, 0.0, double(c.width)));
+    spans.u1[r] = int(std::clamp(std::ceil(xmax) + 2.0, 0.0, double(c.width)));
+  }
 }
 
-// Ray casts one primitive over its rectangle into the z-buffer. `m` maps the optical-frame ray
+// Ray casts one primitive over its spans into the z-buffer. `m` maps the optical-frame ray
 // (x, y, 1) to the scaled local frame, `o` is the camera centre there.
 template <typename HitTest>
-void rasterize(const PixelRect& r, const M3f& m, const V3f& o, const RayTable& rays, int index,
+void rasterize(const PixelSpans& r, const M3f& m, const V3f& o, const RayTable& rays, int index,
                cv::Mat& depth, cv::Mat& who, HitTest hit) {
   const float* xs = rays.x.data();
   for (int v = r.v0; v < r.v1; ++v) {
+    const int u0 = r.u0[v - r.v0], u1 = r.u1[v - r.v0];
     float* z = depth.ptr<float>(v);
     int32_t* w = who.ptr<int32_t>(v);
     const float y = rays.y[v];
     const float bx = m(0, 1) * y + m(0, 2), by = m(1, 1) * y + m(1, 2), bz = m(2, 1) * y + m(2, 2);
-    for (int u = r.u0; u < r.u1; ++u) {
+    for (int u = u0; u < u1; ++u) {
       const float x = xs[u];
       const float dx = bx + m(0, 0) * x, dy = by + m(1, 0) * x, dz = bz + m(2, 0) * x;
       float t;
@@ -190,6 +223,7 @@ void render_camera(const World& world, const PinholeCamera& camera, const Camera
   const Iso3 camera_T_world = camera.world_T_camera.inverse();
   const int n = int(world.primitives.size());
   std::vector<Shading> shading(n);
+  PixelSpans rect;
 
   // Visibility: primitives.
   for (int i = 0; i < n; ++i) {
@@ -206,7 +240,7 @@ void render_camera(const World& world, const PinholeCamera& camera, const Camera
       s.image_holder = detail::image_texture(p.material->texture.image);
       s.image = s.image_holder.get();
     }
-    const PixelRect rect = projected_rect(camera_T_local, p.half, camera);
+    projected_spans(camera_T_local, p.half, camera, rect);
     if (rect.empty()) continue;
     const V3f inv_half = p.half.cwiseInverse().cast<float>();
     const M3f m = inv_half.asDiagonal() * s.local_R_camera;
@@ -388,9 +422,8 @@ void depth_to_mm(const cv::Mat& depth, const DepthNoise& noise, uint64_t noise_s
         mm[u] = 0;
         continue;
       }
-      const float noisy = on ? d + k * d * d * normal() : d;
-      const long value = std::lround(double(noisy) * 1000.0);
-      mm[u] = uint16_t(std::clamp(value, 1L, 65535L));
+      const float noisy = (on ? d + k * d * d * normal() : d) * 1000.f + 0.5f;  // rounded below
+      mm[u] = uint16_t(noisy < 1.f ? 1 : (noisy >= 65535.f ? 65535 : int(noisy)));
     }
   }
   if (!on) return;
