@@ -37,7 +37,7 @@ std::string location(const std::string& file, const YAML::Mark& mark) {
   return file + ":" + std::to_string(mark.line + 1) + ":" + std::to_string(mark.column + 1);
 }
 
-// Levenshtein distance for did-you-mean; the host's helper is not linked into saccade_sim.
+// Levenshtein distance for did-you-mean; the host's did_you_mean is not linked into saccade_sim.
 size_t edit_distance(const std::string& a, const std::string& b) {
   std::vector<size_t> row(b.size() + 1);
   for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
