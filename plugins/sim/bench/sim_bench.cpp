@@ -147,7 +147,7 @@ int main(int argc, char** argv) {
       scanner.slices = slices;
       LaserScan scan;
       measure("laser " + std::to_string(points) + "x" + std::to_string(slices) + " (one scan)",
-              std::max(1, repetitions / 3), [&](int i) {
+              repetitions, [&](int i) {
                 scan_laser(scene, mount, i * scanner.scan_time, scanner,
                            stream_seed(scene.seed, "bench.laser", i), scan);
               });
