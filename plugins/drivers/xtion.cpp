@@ -125,6 +125,7 @@ class Xtion : public Node {
   }
   void reset() {
     clock_.rewind();
+    passes_ = 0;
     if (backend_ == Backend::file) rewind_files();
   }
 
