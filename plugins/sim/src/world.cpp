@@ -163,7 +163,7 @@ V3f material_albedo(const Material& material, const V2f& uv, float footprint, ui
     case TextureKind::flat:
       return c1;
     case TextureKind::noise: {
-      float sum = 0.f, norm = 0.f, cell = scale, amplitude = 1.f;
+      float sum = 0.f, norm = 0.f, cell = scale, frequency = 1.f / scale, amplitude = 1.f;
       for (int octave = 0; octave < 4; ++octave) {
         const float w = detail_weight(cell, footprint);
         norm += amplitude;
@@ -171,8 +171,10 @@ V3f material_albedo(const Material& material, const V2f& uv, float footprint, ui
           for (int rest = octave + 1; rest < 4; ++rest) norm += (amplitude *= 0.6f);
           break;
         }
-        sum += w * amplitude * (value_noise(u / cell, v / cell, salt + octave * 7919u) - 0.5f);
+        sum += w * amplitude *
+               (value_noise(u * frequency, v * frequency, salt + octave * 7919u) - 0.5f);
         cell *= 0.5f;
+        frequency *= 2.f;
         amplitude *= 0.6f;
       }
       const float p = clamp01(0.5f + 1.6f * sum / norm);
