@@ -23,3 +23,40 @@ add_test(NAME bench.dispatch.smoke
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/smoke_test.py
                  $<TARGET_FILE:saccade_bench_dispatch>)
 set_tests_properties(bench.dispatch.smoke PROPERTIES TIMEOUT 120)
+
+# System 1 (Ratajczak 2016) benchmark: the replay source of saccade_bench_nodes reads the
+# recording with OpenCV and libsndfile; saccade_bench_spectral_residual compares
+# saccade.saliency.spectral_residual with OpenCV contrib's; ratajczak2016_bench.py records the
+# living room once, runs `saccade bench` on configs/ratajczak2016.yaml with the camera replaced
+# by the replay source, and runs the comparison.
+target_link_libraries(saccade_bench_nodes PRIVATE opencv_core opencv_imgcodecs PkgConfig::SNDFILE)
+
+find_package(OpenCV QUIET COMPONENTS saliency)
+if(OpenCV_saliency_FOUND OR TARGET opencv_saliency)
+  add_executable(saccade_bench_spectral_residual
+                 ${CMAKE_CURRENT_SOURCE_DIR}/spectral_residual_bench.cpp)
+  target_link_libraries(saccade_bench_spectral_residual PRIVATE saccade_core opencv_core
+                        opencv_imgproc opencv_imgcodecs opencv_saliency)
+  target_compile_definitions(saccade_bench_spectral_residual PRIVATE
+    SACCADE_SALIENCY_PLUGIN="$<TARGET_FILE:saccade_saliency>")
+  add_dependencies(saccade_bench_spectral_residual saccade_saliency)
+  set(SACCADE_BENCH_SR_ARGS --spectral-residual-bench $<TARGET_FILE:saccade_bench_spectral_residual>)
+  set(SACCADE_BENCH_SR_TARGET saccade_bench_spectral_residual)
+else()
+  message(STATUS "OpenCV contrib's saliency module not found: the System 1 benchmark runs "
+                 "without the spectral residual comparison")
+endif()
+
+set(SACCADE_RATAJCZAK2016_BENCH
+    /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/ratajczak2016_bench.py
+    --saccade $<TARGET_FILE:saccade> --bench-plugins ${SACCADE_BENCH_PLUGIN_DIR}
+    --config ${CMAKE_SOURCE_DIR}/configs/ratajczak2016.yaml
+    --recorder ${CMAKE_SOURCE_DIR}/configs/examples/sim_record_xtion.yaml ${SACCADE_BENCH_SR_ARGS})
+add_custom_target(bench_ratajczak2016
+  COMMAND ${SACCADE_RATAJCZAK2016_BENCH}
+  DEPENDS saccade saccade_bench_nodes ${SACCADE_BENCH_SR_TARGET}
+  USES_TERMINAL
+  COMMENT "System 1 (Ratajczak 2016) at 640x480 on one thread, frames replayed from memory")
+add_test(NAME bench.ratajczak2016.smoke
+         COMMAND ${SACCADE_RATAJCZAK2016_BENCH} --smoke)
+set_tests_properties(bench.ratajczak2016.smoke PROPERTIES TIMEOUT 600)
