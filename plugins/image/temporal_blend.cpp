@@ -78,6 +78,13 @@ class TemporalBlend : public Node {
     const int32_t out_format = depth                   ? SACCADE_PIXEL_DEPTH32F
                                : color && !grayscale_ ? f
                                                       : SACCADE_PIXEL_GRAY32F;
+    if (f == SACCADE_PIXEL_DEPTH16 && have_ref_ && ref_format_ == f &&
+        ref_.cols == int(in.width()) && ref_.rows == int(in.height())) {
+      OutputImage out = ctx.alloc_image("reference", in.width(), in.height(), out_format);
+      if (in.has_intrinsics()) out.set_intrinsics(in.intrinsics());
+      blend_depth16(cv_view(in), out);
+      return;
+    }
     to_float(in, color);
 
     if (have_ref_ && (ref_.size() != current_.size() || ref_format_ != f)) {
@@ -136,6 +143,25 @@ class TemporalBlend : public Node {
       for (int i = 0; i < ref_.cols; ++i) {
         if (std::isnan(x[i])) continue;  // no reading now: keep what we had
         r[i] = std::isnan(r[i]) ? x[i] : alpha_ * x[i] + (1.0f - alpha_) * r[i];
+      }
+    }
+  }
+
+  // The steady DEPTH16 case in one pass (to_float, blend_depth and the copy to the output fused:
+  // a third of the memory traffic at 640x480), with the same arithmetic; selects instead of
+  // branches so that the compiler vectorizes it.
+  void blend_depth16(const cv::Mat& src, OutputImage& out) {
+    const float a = alpha_, b = 1.0f - alpha_;
+    for (int y = 0; y < ref_.rows; ++y) {
+      const uint16_t* s = src.ptr<uint16_t>(y);
+      float* r = ref_.ptr<float>(y);
+      float* d = out.row<float>(uint32_t(y));
+      for (int i = 0; i < ref_.cols; ++i) {
+        const float x = float(s[i]) * 0.001f, previous = r[i];
+        const float blended = previous != previous ? x : a * x + b * previous;  // NaN: first reading
+        const float v = s[i] != 0 ? blended : previous;  // no reading now: keep what we had
+        r[i] = v;
+        d[i] = v;
       }
     }
   }
