@@ -25,9 +25,12 @@
 #include <saccade/opencv.hpp>
 #include <saccade/plugin.hpp>
 
+#include <opencv2/core/hal/intrin.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
 #include <cstring>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -78,10 +81,15 @@ class MeanAbsDiff : public Node {
                                   " must be odd (1, 3, 5, ... 63)");
   }
 
-  void reset() { have_previous_ = false; }
+  void reset() {
+    have_previous_ = false;
+    previous_packet_.reset();
+    previous_ = cv::Mat();
+  }
 
   void process(Context& ctx) {
-    const ImageView in = ctx.image("image");
+    const Packet packet = ctx.input(0u).latest();
+    const ImageView in = packet.image();
     const cv::Mat src = cv_view(in);
     OutputImage out =
         ctx.alloc_image("motion", in.width(), in.height(), SACCADE_PIXEL_GRAY32F);
@@ -100,11 +108,13 @@ class MeanAbsDiff : public Node {
       cv::boxFilter(difference_, dst, CV_32F, cv::Size(kernel_, kernel_));
       if (!same_buffer(dst, out))
         throw Error(SACCADE_ERROR_INTERNAL, "mean_abs_diff: OpenCV reallocated the output");
-      cv::minMaxLoc(dst, nullptr, &max);
+      max = largest(dst);
     } else {
       dst.setTo(0);
     }
-    src.copyTo(previous_);
+    // The previous frame is the input packet itself, kept (inputs are read-only): no copy.
+    previous_packet_ = retain(packet);
+    previous_ = cv_view(in);
     previous_format_ = in.format();
     have_previous_ = true;
 
@@ -116,11 +126,35 @@ class MeanAbsDiff : public Node {
   }
 
  private:
+  // The largest value, as cv::minMaxLoc gives it for a finite map, in one pass without the
+  // location bookkeeping (cv::minMaxLoc costs several times more at 640x480). OpenCV's
+  // universal intrinsics: the compiler does not vectorize float max reductions by itself.
+  static double largest(const cv::Mat& m) {
+    float best = -std::numeric_limits<float>::infinity();
+    for (int y = 0; y < m.rows; ++y) {
+      const float* r = m.ptr<float>(y);
+      int x = 0;
+#if CV_SIMD128
+      if (m.cols >= 8) {
+        cv::v_float32x4 a = cv::v_load(r), b = cv::v_load(r + 4);
+        for (x = 8; x + 8 <= m.cols; x += 8) {
+          a = cv::v_max(a, cv::v_load(r + x));
+          b = cv::v_max(b, cv::v_load(r + x + 4));
+        }
+        best = std::max(best, cv::v_reduce_max(cv::v_max(a, b)));
+      }
+#endif
+      for (; x < m.cols; ++x) best = std::max(best, r[x]);
+    }
+    return double(best);
+  }
+
   int kernel_;
   double threshold_;
   bool have_previous_ = false;
   int32_t previous_format_ = SACCADE_PIXEL_UNKNOWN;
-  cv::Mat previous_, difference_;  // reused between calls
+  Retained previous_packet_;  // the previous input; previous_ is a view of it
+  cv::Mat previous_, difference_;  // difference_ is reused between calls
 };
 
 }  // namespace
