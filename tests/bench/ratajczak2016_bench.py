@@ -155,6 +155,17 @@ def main():
         print()
         print(out.rstrip())
         print()
+        if cpu_ms == cpu_ms:
+            # Wall time per call counts the time other processes held the core; spreading the
+            # CPU time per frame over the nodes by their share of the wall time removes most of it.
+            print(f"per node, CPU time estimated as share x {cpu_ms:.4f} ms per frame:")
+            width = max(len(r[0]) for r in rows)
+            print(f"  {'node':{width}}  {'plugin':36}  {'wall ms':>9}  {'share':>6}  {'CPU ms':>8}")
+            share_total = sum(r[5] for r in rows) or 1.0
+            for r in rows:
+                print(f"  {r[0]:{width}}  {r[1]:36}  {r[3]:9.4f}  {r[5]:5.1f}%  "
+                      f"{cpu_ms * r[5] / share_total:8.4f}")
+            print()
         total = sum(r[3] for r in rows)
         source = sum(r[3] for r in rows if r[1] == REPLAY)
         if fps:
