@@ -26,6 +26,7 @@
 #include <saccade/opencv.hpp>
 #include <saccade/plugin.hpp>
 
+#include <opencv2/core/hal/intrin.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <cmath>
@@ -148,18 +149,35 @@ class TemporalBlend : public Node {
   }
 
   // The steady DEPTH16 case in one pass (to_float, blend_depth and the copy to the output fused:
-  // a third of the memory traffic at 640x480), with the same arithmetic; selects instead of
-  // branches so that the compiler vectorizes it.
+  // a third of the memory traffic at 640x480), with the same arithmetic (no fused multiply-add).
+  // OpenCV's universal intrinsics: the compiler does not vectorize the selects by itself.
   void blend_depth16(const cv::Mat& src, OutputImage& out) {
     const float a = alpha_, b = 1.0f - alpha_;
     for (int y = 0; y < ref_.rows; ++y) {
       const uint16_t* s = src.ptr<uint16_t>(y);
       float* r = ref_.ptr<float>(y);
       float* d = out.row<float>(uint32_t(y));
-      for (int i = 0; i < ref_.cols; ++i) {
+      int i = 0;
+#if CV_SIMD128
+      const cv::v_float32x4 va = cv::v_setall_f32(a), vb = cv::v_setall_f32(b),
+                            mm = cv::v_setall_f32(0.001f);
+      const cv::v_uint32x4 zero = cv::v_setzero_u32();
+      for (; i + 4 <= ref_.cols; i += 4) {
+        const cv::v_uint32x4 raw = cv::v_load_expand(s + i);
+        const cv::v_float32x4 x = cv::v_cvt_f32(cv::v_reinterpret_as_s32(raw)) * mm;
+        const cv::v_float32x4 previous = cv::v_load(r + i);
+        const cv::v_float32x4 mixed = va * x + vb * previous;
+        const cv::v_float32x4 blended = cv::v_select(previous != previous, x, mixed);
+        const cv::v_float32x4 v =
+            cv::v_select(cv::v_reinterpret_as_f32(raw != zero), blended, previous);
+        cv::v_store(r + i, v);
+        cv::v_store(d + i, v);
+      }
+#endif
+      for (; i < ref_.cols; ++i) {
         const float x = float(s[i]) * 0.001f, previous = r[i];
-        const float blended = previous != previous ? x : a * x + b * previous;  // NaN: first reading
-        const float v = s[i] != 0 ? blended : previous;  // no reading now: keep what we had
+        float v = previous;                                        // no reading now: keep it
+        if (s[i] != 0) v = previous != previous ? x : a * x + b * previous;  // NaN: first reading
         r[i] = v;
         d[i] = v;
       }
