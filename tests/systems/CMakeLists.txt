@@ -12,3 +12,20 @@ if(TARGET saccade AND TARGET saccade_drivers AND TARGET saccade_io)
                    ${CMAKE_CURRENT_BINARY_DIR}/ratajczak2016_run)
   set_tests_properties(ratajczak2016_run PROPERTIES TIMEOUT 600)
 endif()
+
+# System 1's evaluation (docs/systems.md): the paper's Table II on the simulated evaluation set
+# (configs/scenes/eval/ratajczak2016/) with stages switched off by --set, one seed per scene
+# here (--quick; the full evaluation, two seeds, is the command in docs/systems.md); fails when
+# the full model with the decision misses the paper's precision 0.77 or F-measure 0.66. And the
+# sound localization accuracy (median azimuth error at 10 dB SNR <= 5 degrees).
+if(TARGET saccade AND TARGET saccade_drivers AND TARGET saccade_io AND TARGET saccade_eval)
+  add_test(NAME systems.ratajczak2016_eval
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/ratajczak2016_eval.py
+                   $<TARGET_FILE:saccade> ${CMAKE_CURRENT_BINARY_DIR}/ratajczak2016_table2.md
+                   --quick)
+  set_tests_properties(systems.ratajczak2016_eval PROPERTIES TIMEOUT 900 LABELS systems)
+  add_test(NAME systems.sound_localization_eval
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/sound_localization_eval.py
+                   $<TARGET_FILE:saccade> ${CMAKE_CURRENT_BINARY_DIR}/sound_localization.md)
+  set_tests_properties(systems.sound_localization_eval PROPERTIES TIMEOUT 300 LABELS systems)
+endif()
