@@ -76,7 +76,12 @@ nodes:
   saliency:
     plugin: saccade.saliency.spectral_residual
     inputs: { image: gray_reference.reference }
-    params: { size: 64, mean_size: 3, blur_size: 7 }
+    # open: the width of the paper's 7 x 7 Gaussian. Hou & Zhang give sigma = 8 (so does
+    # OpenCV contrib's implementation), which truncated to 7 x 7 is nearly a box mean; it
+    # joins the salient parts of a person into larger areas than the node's default 1.4 px
+    # (on the walking window of the living room: box recall 0.17 -> 0.29, precision 0.79 ->
+    # 0.76).
+    params: { size: 64, mean_size: 3, blur_size: 7, blur_sigma: 8 }
   depth_bias:
     plugin: saccade.saliency.depth_bias
     inputs: { depth: depth_reference.reference }
@@ -98,8 +103,9 @@ nodes:
     # open: a spectral residual is scale-invariant, so the noise of a still scene would give a
     # full-frame bias; a difference image whose 64 x 64 standard deviation is at most
     # flat_epsilon gray levels counts as "no motion" and gives a zero bias (skipped by the
-    # fusion).
-    params: { size: 64, mean_size: 3, blur_size: 7, flat_epsilon: 0.5 }
+    # fusion). 0.25: in the living room still frames (0-2 s, 6-9 s) stay below it, while 0.5
+    # dropped the bias on 22 of 89 walking frames with fine motion detected (2.5-5.5 s).
+    params: { size: 64, mean_size: 3, blur_size: 7, blur_sigma: 8, flat_epsilon: 0.25 }
   coarse_motion:
     plugin: saccade.motion.coarse_blobs
     inputs:
@@ -108,7 +114,10 @@ nodes:
       gate: { from: fine_motion.detected, sync: exact }    # only when fine motion was detected
     # open: the band width per depth (the paper: "size depends on the mean depth"); 6.5 px*m
     # makes a 0.45 m wide person about 4 sigma wide on the 64-px map through 58 deg.
-    params: { size: 64, fraction: 0.6, min_area: 40, sigma_at_1m: 6.5 }
+    # open: how to subsample to 64 x 64. `linear` (bilinear gray, nearest depth) costs a tenth
+    # of `area` at 640 x 480 and keeps sharper differences: the walker's blobs reach 40 px on
+    # 13 of 90 walking frames instead of 3.
+    params: { size: 64, fraction: 0.6, min_area: 40, sigma_at_1m: 6.5, interpolation: linear }
   sound:
     plugin: saccade.audio.itd_localizer
     # Fired by each frame's filtered audio block (1470 samples at 30 FPS, the paper's 33 ms

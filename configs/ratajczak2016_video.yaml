@@ -30,7 +30,7 @@ nodes:
   saliency:
     plugin: saccade.saliency.spectral_residual
     inputs: { image: gray_reference.reference }
-    params: { size: 64, mean_size: 3, blur_size: 7 }
+    params: { size: 64, mean_size: 3, blur_size: 7, blur_sigma: 8 }      # open: see ratajczak2016.yaml
   fine_motion:
     plugin: saccade.motion.mean_abs_diff
     inputs: { image: gray_reference.reference }
@@ -38,7 +38,7 @@ nodes:
   fine_motion_bias:
     plugin: saccade.saliency.spectral_residual
     inputs: { image: fine_motion.motion }
-    params: { size: 64, mean_size: 3, blur_size: 7, flat_epsilon: 0.5 }   # open: idem
+    params: { size: 64, mean_size: 3, blur_size: 7, blur_sigma: 8, flat_epsilon: 0.25 }  # open: idem
   fused:
     plugin: saccade.fusion.weighted_sum
     inputs:
