@@ -18,12 +18,12 @@ Usage: ratajczak2016_run_test.py SACCADE CONFIG SCENE WORKDIR
 import json
 import math
 import os
+import re
 import shutil
 import subprocess
 import sys
 
 import cv2
-import yaml
 
 WIDTH, HEIGHT, FPS = 640, 480, 30
 VISIBLE = 0.3      # visibility above which a person counts as visible
@@ -55,9 +55,15 @@ def overlap(a, b):
 
 
 def speech_intervals(scene_path):
+    """The scene's utterances, {start: S, end: E, text: ...} (read with a pattern: python3-yaml
+    is not among the project's dependencies)."""
     with open(scene_path) as f:
-        scene = yaml.safe_load(f)
-    return [(s["start"], s["end"]) for p in scene.get("people", []) for s in p.get("speech", [])]
+        text = f.read()
+    found = [(float(a), float(b)) for a, b in
+             re.findall(r"\{\s*start:\s*([0-9.]+),\s*end:\s*([0-9.]+),\s*text:", text)]
+    if not found:
+        sys.exit(f"{scene_path}: no speech entries found")
+    return found
 
 
 def run_window(saccade, config, scene, workdir, start, end, expect):
