@@ -78,9 +78,10 @@ nodes:
     inputs: { image: gray_reference.reference }
     # open: the width of the paper's 7 x 7 Gaussian. Hou & Zhang give sigma = 8 (so does
     # OpenCV contrib's implementation), which truncated to 7 x 7 is nearly a box mean; it
-    # joins the salient parts of a person into larger areas than the node's default 1.4 px
-    # (on the walking window of the living room: box recall 0.17 -> 0.29, precision 0.79 ->
-    # 0.76).
+    # joins the salient parts of a person into larger areas than the node's default 1.4 px.
+    # Living room, 2.5-5.5 s (walking), pixel area of the boxes against the truth body boxes:
+    # recall 0.17 -> 0.29, precision 0.79 -> 0.76. The price: with no motion and no sound the
+    # top box lies on the table's corner rather than on the seated person's head.
     params: { size: 64, mean_size: 3, blur_size: 7, blur_sigma: 8 }
   depth_bias:
     plugin: saccade.saliency.depth_bias
@@ -155,8 +156,8 @@ nodes:
     inputs:
       map: fused.fused
       image: { from: camera.color, sync: exact }     # boxes in the camera's pixels
-    # open: the paper sets no minimum area; 4 map pixels (a 20 x 15 px box at 640 x 480)
-    # drops specks that no person makes.
+    # open: the paper sets no minimum area; 4 map pixels (a 20 x 15 px box at 640 x 480):
+    # a person at 6 m is still about 3 x 10 map pixels.
     params: { fraction: 0.5, min_area: 4 }
   decision:
     plugin: saccade.attention.presence
