@@ -157,7 +157,7 @@ nodes:
       map: fused.fused
       image: { from: camera.color, sync: exact }     # boxes in the camera's pixels
     # open: the paper sets no minimum area; 4 map pixels (a 20 x 15 px box at 640 x 480):
-    # a person at 6 m is still about 3 x 10 map pixels.
+    # a person at 6 m still spans about 4 x 20 map pixels.
     params: { fraction: 0.5, min_area: 4 }
   decision:
     plugin: saccade.attention.presence
