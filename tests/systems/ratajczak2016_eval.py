@@ -241,7 +241,17 @@ def aggregate(frames):
     p = tp / det if det else float("nan")
     r = tp / truth if truth else float("nan")
     micro = (p, r, 2 * p * r / (p + r) if p + r > 0 else 0.0)
-    return {"macro": macro, "micro": micro, "counted": n, "frames": len(frames)}
+    # Another reading of "mean precision": precision averaged over the frames with a detection
+    # only, recall over the frames with a person in view only (a miss then costs recall, not
+    # precision; a false alarm costs precision); F of each frame with both, else 0.
+    with_det = [f for f in frames if f[4] > 0]
+    with_truth = [f for f in frames if f[5] > 0]
+    either = [f for f in frames if f[4] > 0 or f[5] > 0]
+    defined = (sum(f[0] for f in with_det) / len(with_det) if with_det else float("nan"),
+               sum(f[1] for f in with_truth) / len(with_truth) if with_truth else float("nan"),
+               sum(f[2] for f in either) / len(either) if either else float("nan"))
+    return {"macro": macro, "micro": micro, "defined": defined, "counted": n,
+            "frames": len(frames)}
 
 
 def pct(x):
@@ -412,6 +422,13 @@ def table_markdown(results, detections, frames, seeds_of, quick):
                  for kind in ("yes", "no")]
         lines.append(f"| {label} | {cells[0]} | {cells[1]} |")
 
+    lines += ["", "Precision averaged over the frames with a detection only, recall over the "
+              "frames with a person in view only, F over the frames with either (%):", "",
+              "| Stage | decision yes | decision no |", "| --- | --- | --- |"]
+    for label, *_ in ROWS:
+        cells = [" / ".join(pct(x) for x in results[(label, kind)]["defined"])
+                 for kind in ("yes", "no")]
+        lines.append(f"| {label} | {cells[0]} | {cells[1]} |")
     lines += ["", "Per scene, full model (%), precision / recall / F, decision yes and no; "
               "frames with a person in view; detection rates of the decision's inputs in frames "
               "with / without a person in view:", "",
