@@ -14,7 +14,8 @@ include(CTest)
 
 option(SACCADE_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 if(SACCADE_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  # -O1 as AddressSanitizer recommends: -O0 makes the simulator's renders too slow for the suite.
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined -O1)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

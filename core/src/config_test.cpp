@@ -214,6 +214,22 @@ nodes:
     CHECK(p[0].message ==
           "node 'ptu' (test.config.ptu) has no connected input without a delay to fire it");
   }
+  SUBCASE("a node flagged stepped runs with nothing connected, and fires on an undelayed input") {
+    const auto alone = load_config_string(head + R"(  blend:
+    plugin: test.config.blend
+    params: {model: m.bin}
+    inputs: {image: camera.color}
+  ptu: {plugin: test.config.pantilt}
+)", "test.yaml", "/configs", with_registry());
+    CHECK(trigger_of(alone.graph, *alone.graph.node("ptu")).empty());  // stepped like a source
+    const auto steered = load_config_string(head + R"(  blend:
+    plugin: test.config.blend
+    params: {model: m.bin}
+    inputs: {image: camera.color}
+  ptu: {plugin: test.config.pantilt, inputs: {command: ctl.command}}
+)", "test.yaml", "/configs", with_registry());
+    CHECK(trigger_of(steered.graph, *steered.graph.node("ptu")) == "command");
+  }
 }
 
 TEST_CASE("config: a cycle is refused without a delay and accepted with one") {

@@ -109,14 +109,16 @@ std::string unknown_port(const NodeSpec& n, const std::string& port, int32_t wan
   return message + "; " + kind + "s are: " + name_list(names);
 }
 
-// Stepped like a source: a node of kind source, or one whose every connected input comes
-// through a delayed edge (a device steered by feedback). Such a node has no trigger.
+// Stepped like a source: a node of kind source, one whose every connected input comes through a
+// delayed edge (a device steered by feedback), or a node flagged SACCADE_NODE_STEPPED with no
+// input connected without delay. Such a node has no trigger.
 bool stepped(const GraphSpec& graph, const NodeSpec& node) {
-  if (node.info && node.info->descriptor && node.info->descriptor->kind == SACCADE_KIND_SOURCE)
-    return true;
+  const saccade_node_descriptor_t* d = node.info ? node.info->descriptor : nullptr;
+  if (d && d->kind == SACCADE_KIND_SOURCE) return true;
   bool delayed = false, undelayed = false;
   for (const auto& e : graph.edges)
     if (e.to_node == node.name) (e.delay == 0 ? undelayed : delayed) = true;
+  if (d && (d->flags & SACCADE_NODE_STEPPED)) return !undelayed;
   return delayed && !undelayed;
 }
 

@@ -47,7 +47,8 @@ constexpr size_t kMaxStructSize = 64 * 1024;
 constexpr uint32_t kMaxCount = 10000;
 
 constexpr uint32_t kKnownNodeFlags =
-    SACCADE_NODE_DETERMINISTIC | SACCADE_NODE_SERIAL_INSTANCES | SACCADE_NODE_REALTIME;
+    SACCADE_NODE_DETERMINISTIC | SACCADE_NODE_SERIAL_INSTANCES | SACCADE_NODE_REALTIME |
+    SACCADE_NODE_STEPPED;
 constexpr uint32_t kKnownPortFlags = SACCADE_PORT_OPTIONAL;
 constexpr uint32_t kKnownParamFlags = SACCADE_PARAM_REQUIRED | SACCADE_PARAM_TUNABLE |
                                       SACCADE_PARAM_HAS_MIN | SACCADE_PARAM_HAS_MAX;

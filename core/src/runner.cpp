@@ -261,14 +261,16 @@ void Runner::Impl::build() {
     return s.empty() ? std::string("none") : s;
   };
 
-  // A source is a node of kind source, or one whose every connected input comes through a
-  // delay edge (a driver steered by feedback): the runner steps it rather than triggers it.
+  // A source is a node of kind source, one whose every connected input comes through a delay
+  // edge (a driver steered by feedback), or a node flagged SACCADE_NODE_STEPPED with no input
+  // connected without delay: the runner steps it rather than triggers it.
   for (auto& n : nodes) {
     bool delayed_input = false, undelayed_input = false;
     for (const EdgeSpec& spec : graph.edges)
       if (spec.to_node == n->spec->name) (spec.delay == 0 ? undelayed_input : delayed_input) = true;
-    n->is_source = n->instance->descriptor().kind == SACCADE_KIND_SOURCE ||
-                   (delayed_input && !undelayed_input);
+    const saccade_node_descriptor_t& d = n->instance->descriptor();
+    n->is_source = d.kind == SACCADE_KIND_SOURCE || (delayed_input && !undelayed_input) ||
+                   ((d.flags & SACCADE_NODE_STEPPED) && !undelayed_input);
   }
 
   for (const EdgeSpec& spec : graph.edges) {

@@ -59,7 +59,7 @@ class PanTilt : public Node {
         .license("Apache-2.0")
         .kind(SACCADE_KIND_FILTER)
         .tags({"driver", "camera", "pan-tilt", "sim"})
-        .flags(SACCADE_NODE_DETERMINISTIC)
+        .flags(SACCADE_NODE_DETERMINISTIC | SACCADE_NODE_STEPPED)
         .input(Port::of("command", SACCADE_TYPE_VECTOR)
                    .optional()
                    .doc("Absolute targets in degrees: [pan, tilt] or named 'pan'/'tilt'."))

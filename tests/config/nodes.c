@@ -95,6 +95,12 @@ PORT(ptu_view, "view", OUT, SACCADE_TYPE_IMAGE, rgb, 1, 0);
 static const saccade_port_desc_t *const ptu_ports[] = {&ptu_command, &ptu_view};
 NODE(ptu, "test.config.ptu", SACCADE_KIND_FILTER, ptu_ports, 2, NULL, 0);
 
+/* ---- test.config.pantilt: the same ports, flagged SACCADE_NODE_STEPPED (runs without commands) */
+static const saccade_node_descriptor_t pantilt = {
+    sizeof(saccade_node_descriptor_t), "test.config.pantilt", "test.config.pantilt", "1.0.0",
+    "Config test node.", "Saccade tests", "Apache-2.0", SACCADE_KIND_FILTER, NULL, 0, NULL,
+    SACCADE_NODE_DETERMINISTIC | SACCADE_NODE_STEPPED, ptu_ports, 2, NULL, 0};
+
 /* ---- test.config.sink: image (any format) + optional vector; required path ---- */
 PORT(sink_image, "image", IN, SACCADE_TYPE_IMAGE, NULL, 0, 0);
 PORT(sink_vector, "vector", IN, SACCADE_TYPE_VECTOR, NULL, 0, OPT);
@@ -107,7 +113,8 @@ static const saccade_param_desc_t *const sink_params[] = {&sink_file};
 NODE(sink, "test.config.sink", SACCADE_KIND_SINK, sink_ports, 2, sink_params, 1);
 
 static const saccade_node_descriptor_t *const all_nodes[] = {&camera, &blend, &sound,
-                                                             &controller, &ptu, &sink};
+                                                             &controller, &ptu, &pantilt,
+                                                             &sink};
 #define NODE_COUNT (sizeof all_nodes / sizeof all_nodes[0])
 
 static uint32_t count(const saccade_node_factory_t *factory) {

@@ -31,7 +31,7 @@ extern "C" {
  * ------------------------------------------------------------------------------------------- */
 
 #define SACCADE_ABI_MAJOR 1
-#define SACCADE_ABI_MINOR 0
+#define SACCADE_ABI_MINOR 1
 #define SACCADE_ABI_PATCH 0
 
 typedef struct saccade_version {
@@ -324,7 +324,11 @@ enum {
    * this node at the same time. Without it, different instances may run concurrently. */
   SACCADE_NODE_SERIAL_INSTANCES = 1u << 1,
   /* The node needs a real-time clock or device; it cannot be replayed faster than real time. */
-  SACCADE_NODE_REALTIME = 1u << 2
+  SACCADE_NODE_REALTIME = 1u << 2,
+  /* (ABI 1.1) A filter that also runs with no input, like a device whose inputs only steer it
+   * (a pan-tilt camera and its commands): when none of its inputs is connected through an edge
+   * without delay, the host steps it like a source. Its inputs must then all be optional. */
+  SACCADE_NODE_STEPPED = 1u << 3
 };
 
 typedef struct saccade_node_descriptor {
