@@ -3,6 +3,7 @@
 // keeps running; the known-good plugin must pass every check; the CLI must exit normally with
 // parseable JSON/JUnit; and the reporters and check selection behave as documented.
 #include <saccade/conformance.hpp>
+#include <saccade/saccade.h>
 
 #include <doctest/doctest.h>
 #include <nlohmann/json.hpp>
@@ -152,7 +153,7 @@ TEST_CASE("a wrong ABI major fails library.abi_version naming both versions") {
   const auto& r = validate("broken_wrong_abi");
   const auto& x = result(r, "library.abi_version");
   CHECK_OUTCOME(x, conf::Outcome::failed);
-  CHECK(contains(x.message, "2.0"));
+  CHECK(contains(x.message, "2." + std::to_string(SACCADE_ABI_MINOR)));  // built for major 2
   CHECK(contains(x.message, "1."));
   CHECK_OUTCOME(result(r, "library.exports"), conf::Outcome::passed);
 }
