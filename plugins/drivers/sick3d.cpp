@@ -30,7 +30,7 @@
 //
 //   laser:
 //     plugin: saccade.drivers.sick3d
-//     params: { scene: ../scenes/office.yaml, points: 361, slices: 210, scan_time: 2.0 }
+//     params: { scene: ../scenes/office_corridor.yaml, points: 361, slices: 210, scan_time: 2.0 }
 #include "driver_support.hpp"
 
 #include <cstring>
