@@ -31,7 +31,7 @@ extern "C" {
  * ------------------------------------------------------------------------------------------- */
 
 #define SACCADE_ABI_MAJOR 1
-#define SACCADE_ABI_MINOR 1
+#define SACCADE_ABI_MINOR 2
 #define SACCADE_ABI_PATCH 0
 
 typedef struct saccade_version {
@@ -542,9 +542,79 @@ typedef struct saccade_entry {
  *   SACCADE_EXPORT const saccade_entry_t saccade_entry = {sizeof(saccade_entry_t), ...}; */
 SACCADE_EXPORT extern const saccade_entry_t saccade_entry;
 
+/* ---------------------------------------------------------------------------------------------
+ * Node extensions (ABI 1.2). A node offers one by returning a pointer to a static struct from
+ * saccade_node_t.get_extension; the pointer stays valid until the instance is destroyed. Each
+ * struct starts with `struct_size`, so a later revision of the same id may only append members.
+ * None of these functions is ever called concurrently with another call on the same instance.
+ * ------------------------------------------------------------------------------------------- */
+
+/* State: the node's trained model as a file. A node whose descriptor has a PATH param that
+ * loads a model at create reads exactly the files `save` writes. */
+#define SACCADE_EXT_STATE "saccade.ext.state/1"
+
+typedef struct saccade_ext_state {
+  uint32_t struct_size;
+
+  /* Name of the node's PATH param that loads a model at create (e.g. "model"), so that tools
+   * can say how to use a saved model; NULL if the node has none. */
+  const char *model_param;
+
+  /* Writes the node's current model (trained or loaded) to the file `path`, replacing it.
+   * Returns SACCADE_OK; SACCADE_ERROR_INVALID_ARGUMENT (message set) if the node has no model
+   * yet; SACCADE_ERROR_IO (message naming the path) if the file cannot be written. [main] */
+  saccade_status_t (*save)(const saccade_node_t *self, const char *path);
+
+  /* Replaces the node's model by the one in the file `path`; process then uses it. On any error
+   * the previous model stays in use: SACCADE_ERROR_IO if the file cannot be read,
+   * SACCADE_ERROR_BAD_INPUT if it is not a model of this node (message naming the path and what
+   * was expected). Called between create and start, or between stop and start. [main] */
+  saccade_status_t (*load)(const saccade_node_t *self, const char *path);
+} saccade_ext_state_t;
+
+/* Train: fit the node's model on labeled samples. A session is begin, add for each sample,
+ * fit; it runs between create and start, or between stop and start. After a successful fit,
+ * process uses the new model and saccade.ext.state/1 (which a trainable node also offers)
+ * saves it. How a host reads a prediction from process (for evaluation): from the node's first
+ * output, a vector of class_count scores in class order (the prediction is the largest), a text
+ * holding a class name, or objects whose highest-scoring item's label is a class name. */
+#define SACCADE_EXT_TRAIN "saccade.ext.train/1"
+
+enum {
+  /* The node learns from each sample as it is added (an online learner such as a perceptron),
+   * so their order matters: the host presents them in a seeded random order and may present
+   * the training set several times between begin and fit. Without this flag the node keeps
+   * what it needs of every sample and learns in fit; the order does not matter. */
+  SACCADE_TRAIN_INCREMENTAL = 1u << 0
+};
+
+typedef struct saccade_ext_train {
+  uint32_t struct_size;
+  uint32_t flags; /* SACCADE_TRAIN_* */
+
+  /* Starts a training session, forgetting the samples of any earlier one (the current model,
+   * if any, stays in use until fit succeeds). `class_names`: class_count >= 2 UTF-8 names,
+   * valid only during the call; a sample's label is an index into them. `sample_count`: how
+   * many samples add will be given (per pass), or 0 if unknown; a hint for reserving memory.
+   * [main] */
+  saccade_status_t (*begin)(const saccade_node_t *self, const char *const *class_names,
+                            uint32_t class_count, uint32_t sample_count);
+
+  /* Adds one labeled sample: `inputs` has one entry per input port, indexed and filled like
+   * saccade_process_args_t.inputs (an optional input may have count 0). Packets are valid only
+   * during the call; the node copies what it needs (or retains them). `label` < class_count.
+   * Returns SACCADE_ERROR_BAD_INPUT (message naming the port and what was wrong, e.g. a vector
+   * length differing from the first sample's) for a sample the node cannot use. [main] */
+  saccade_status_t (*add)(const saccade_node_t *self, const saccade_input_t *inputs,
+                          uint32_t input_count, uint32_t label);
+
+  /* Fits the model on the samples added since begin and ends the session. Reports progress
+   * through saccade_host_t.progress on long fits. On failure (e.g. a class without samples)
+   * sets the error message and keeps the previous model. [main] */
+  saccade_status_t (*fit)(const saccade_node_t *self);
+} saccade_ext_train_t;
+
 /* Planned extension ids (defined by later minor versions of this header):
- * "saccade.ext.state/1"   save and load a trained model
- * "saccade.ext.train/1"   feed labeled samples, fit
  * "saccade.ext.tunable/1" change TUNABLE params while running
  * "saccade.ext.control/1" commands to actuators */
 
