@@ -9,8 +9,8 @@ if(BUILD_TESTING)
   if(SACCADE_SALIENCY_TESTS)
     add_executable(saccade_saliency_tests ${CMAKE_SOURCE_DIR}/tests/doctest_main.cpp
       ${SACCADE_SALIENCY_TESTS})
-    target_link_libraries(saccade_saliency_tests PRIVATE saccade_core doctest::doctest
-      opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio)
+    target_link_libraries(saccade_saliency_tests PRIVATE saccade_test_harness
+      opencv_imgproc opencv_imgcodecs opencv_videoio)
     # OpenCV contrib's spectral residual (opencv_saliency) is the peer the node is compared to.
     find_package(OpenCV QUIET COMPONENTS saliency)
     if(OpenCV_saliency_FOUND OR TARGET opencv_saliency)
@@ -19,7 +19,7 @@ if(BUILD_TESTING)
     endif()
     add_dependencies(saccade_saliency_tests saccade_saliency)
     target_compile_definitions(saccade_saliency_tests PRIVATE
-      SACCADE_SALIENCY_PLUGIN="$<TARGET_FILE:saccade_saliency>"
+      SACCADE_TEST_PLUGIN="$<TARGET_FILE:saccade_saliency>"
       SACCADE_SALIENCY_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
       SACCADE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
     add_test(NAME saliency COMMAND saccade_saliency_tests)

@@ -1,7 +1,7 @@
 // Tests of saccade.saliency.depth_bias through the plugin ABI: hand-computed 4x4 -> 2x2 cases
 // (holes left out of the means, out of range = 0), a one-pixel hole filled by the closing, and
 // a 2x2 block mean written out in the test.
-#include "test_support.hpp"
+#include <saccade/test/harness.hpp>
 
 #include <opencv2/imgproc.hpp>
 
@@ -17,7 +17,7 @@ const float kNaN = std::numeric_limits<float>::quiet_NaN();
 }  // namespace
 
 TEST_CASE("depth_bias: 4x4 -> 2x2 by hand, holes left out, beyond max_depth = 0") {
-  Harness h(SACCADE_SALIENCY_PLUGIN);
+  Harness h;
   auto node = h.make(kId, {{"size", "2"}, {"max_depth", "4"}, {"closing", "1"}});
   // Cells: top-left mean(1, 1, 1, 3) = 1.5 m -> 1 - 1.5/4 = 0.625; top-right only 2 m read
   // -> 0.5; bottom-left no reading -> 0; bottom-right mean(5, 7, 4, 4) = 5 m > 4 m -> 0.
@@ -52,7 +52,7 @@ TEST_CASE("depth_bias: 4x4 -> 2x2 by hand, holes left out, beyond max_depth = 0"
 }
 
 TEST_CASE("depth_bias: nearest subsampling picks one pixel per cell") {
-  Harness h(SACCADE_SALIENCY_PLUGIN);
+  Harness h;
   auto node = h.make(kId, {{"size", "2"}, {"max_depth", "4"}, {"closing", "1"},
                            {"interpolation", "nearest"}});
   // OpenCV's nearest takes source pixel floor(x * 2): (0, 0), (2, 0), (0, 2), (2, 2).
@@ -66,7 +66,7 @@ TEST_CASE("depth_bias: nearest subsampling picks one pixel per cell") {
 }
 
 TEST_CASE("depth_bias: the 3x3 closing fills a one-pixel hole") {
-  Harness h(SACCADE_SALIENCY_PLUGIN);
+  Harness h;
   cv::Mat m(8, 8, CV_32FC1, cv::Scalar(2.0));
   m.at<float>(3, 4) = kNaN;
   auto open = h.make(kId, {{"size", "8"}, {"closing", "1"}});
@@ -90,7 +90,7 @@ TEST_CASE("depth_bias: the 3x3 closing fills a one-pixel hole") {
 }
 
 TEST_CASE("depth_bias: 128x128 -> 64x64 equals 2x2 means of the readings") {
-  Harness h(SACCADE_SALIENCY_PLUGIN);
+  Harness h;
   auto node = h.make(kId, {{"closing", "1"}});
   cv::Mat mm = random_mat(128, 128, CV_16UC1, 5);
   for (int y = 0; y < 128; ++y)
@@ -115,7 +115,7 @@ TEST_CASE("depth_bias: 128x128 -> 64x64 equals 2x2 means of the readings") {
 }
 
 TEST_CASE("depth_bias: an even closing size is refused with the param's name") {
-  Harness h(SACCADE_SALIENCY_PLUGIN);
+  Harness h;
   try {
     h.make(kId, {{"closing", "2"}});
     FAIL("expected an error");
@@ -125,7 +125,7 @@ TEST_CASE("depth_bias: an even closing size is refused with the param's name") {
 }
 
 TEST_CASE("depth_bias: time per call (informative, not asserted)") {
-  Harness h(SACCADE_SALIENCY_PLUGIN);
+  Harness h;
   for (const char* interpolation : {"area", "nearest"}) {
     auto node = h.make(kId, {{"interpolation", interpolation}});
     for (const cv::Size size : {cv::Size(64, 64), cv::Size(640, 480)}) {
@@ -139,7 +139,7 @@ TEST_CASE("depth_bias: time per call (informative, not asserted)") {
 }
 
 TEST_CASE("depth_bias: without holes, area downsampling equals cv::resize INTER_AREA") {
-  Harness h(SACCADE_SALIENCY_PLUGIN);
+  Harness h;
   auto node = h.make(kId, {{"closing", "1"}, {"max_depth", "10"}});
   // Fractional scales (480 -> 64 is 7.5, 100 -> 64 is 1.5625, 99 -> 64 is 1.546875): the
   // overlap weights must match OpenCV's. (When enlarging, OpenCV's INTER_AREA interpolates

@@ -1,7 +1,7 @@
 // Tests of saccade.saliency.spectral_residual through the plugin ABI: against a plain numpy
 // implementation (spectral_residual_reference.py, run by /usr/bin/python3), against OpenCV
 // contrib's StaticSaliencySpectralResidual, and hand-built cases (flat image, bright square).
-#include "test_support.hpp"
+#include <saccade/test/harness.hpp>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -69,7 +69,7 @@ double max_abs_difference(const cv::Mat& a, const cv::Mat& b) {
 }  // namespace
 
 TEST_CASE("spectral_residual: equals the numpy reference on a 64x64 input") {
-  Harness h(SACCADE_SALIENCY_PLUGIN);
+  Harness h;
   cv::Mat smooth_noise = random_mat(64, 64, CV_32FC1, 3) * 255.0;
   cv::GaussianBlur(smooth_noise, smooth_noise, cv::Size(5, 5), 1.5);
   struct Case {
@@ -116,7 +116,7 @@ void compare_with_opencv(Harness& h, const cv::Mat& bgr, const char* name) {
 }  // namespace
 
 TEST_CASE("spectral_residual: correlates with OpenCV contrib's spectral residual") {
-  Harness h(SACCADE_SALIENCY_PLUGIN);
+  Harness h;
   const cv::Mat scene = cv::imread(kScene, cv::IMREAD_COLOR);
   REQUIRE_MESSAGE(!scene.empty(), "cannot read " << kScene);
   compare_with_opencv(h, scene, "scene.png");
@@ -138,7 +138,7 @@ TEST_CASE("spectral_residual: correlates with OpenCV contrib's spectral residual
 #endif
 
 TEST_CASE("spectral_residual: a flat image gives an all-zero map") {
-  Harness h(SACCADE_SALIENCY_PLUGIN);
+  Harness h;
   auto node = h.make(kId);
   const cv::Mat flat(80, 100, CV_8UC1, cv::Scalar(128));
   PacketRef out = h.run(*node, h.image(flat, SACCADE_PIXEL_GRAY8))[0];
@@ -163,7 +163,7 @@ TEST_CASE("spectral_residual: a flat image gives an all-zero map") {
 }
 
 TEST_CASE("spectral_residual: a bright square on a uniform background is the salient spot") {
-  Harness h(SACCADE_SALIENCY_PLUGIN);
+  Harness h;
   auto node = h.make(kId);
   const cv::Rect squares[] = {{30, 20, 13, 13}, {5, 40, 9, 9}, {44, 6, 15, 11}};
   for (const cv::Rect& sq : squares) {
@@ -183,7 +183,7 @@ TEST_CASE("spectral_residual: a bright square on a uniform background is the sal
 }
 
 TEST_CASE("spectral_residual: output size, range and normalization modes") {
-  Harness h(SACCADE_SALIENCY_PLUGIN);
+  Harness h;
   const cv::Mat bgr = cv::imread(kScene, cv::IMREAD_COLOR);
   REQUIRE(!bgr.empty());
   auto minmax = h.make(kId, {{"size", "32"}});
@@ -209,7 +209,7 @@ TEST_CASE("spectral_residual: output size, range and normalization modes") {
 }
 
 TEST_CASE("spectral_residual: even filter sizes are refused with the param's name") {
-  Harness h(SACCADE_SALIENCY_PLUGIN);
+  Harness h;
   for (const char* param : {"mean_size", "blur_size"}) {
     try {
       h.make(kId, {{param, "4"}});
@@ -222,7 +222,7 @@ TEST_CASE("spectral_residual: even filter sizes are refused with the param's nam
 }
 
 TEST_CASE("spectral_residual: time per call (informative, not asserted)") {
-  Harness h(SACCADE_SALIENCY_PLUGIN);
+  Harness h;
   auto node = h.make(kId);
   cv::Mat vga;
   cv::resize(cv::imread(kScene, cv::IMREAD_GRAYSCALE), vga, cv::Size(640, 480));
