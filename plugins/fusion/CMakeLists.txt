@@ -7,8 +7,7 @@ set_property(GLOBAL APPEND PROPERTY SACCADE_FIRST_PARTY_PLUGINS saccade_fusion)
 if(BUILD_TESTING)
   add_executable(saccade_fusion_tests ${CMAKE_SOURCE_DIR}/tests/doctest_main.cpp
     product_test.cpp weighted_sum_test.cpp)
-  target_link_libraries(saccade_fusion_tests PRIVATE saccade_core doctest::doctest
-    opencv_core opencv_imgproc)
+  target_link_libraries(saccade_fusion_tests PRIVATE saccade_test_harness opencv_imgproc)
   add_dependencies(saccade_fusion_tests saccade_fusion)
   target_compile_definitions(saccade_fusion_tests PRIVATE
     SACCADE_TEST_PLUGIN="$<TARGET_FILE:saccade_fusion>")

@@ -1,5 +1,5 @@
 // Tests of saccade.fusion.weighted_sum through the plugin ABI, on hand-computed 2x2 cases.
-#include "test_support.hpp"
+#include <saccade/test/harness.hpp>
 
 using namespace saccade::test;
 
