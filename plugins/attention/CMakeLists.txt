@@ -7,8 +7,7 @@ set_property(GLOBAL APPEND PROPERTY SACCADE_FIRST_PARTY_PLUGINS saccade_attentio
 if(BUILD_TESTING)
   add_executable(saccade_attention_tests ${CMAKE_SOURCE_DIR}/tests/doctest_main.cpp
     boxes_test.cpp presence_test.cpp)
-  target_link_libraries(saccade_attention_tests PRIVATE saccade_core doctest::doctest
-    opencv_core opencv_imgproc)
+  target_link_libraries(saccade_attention_tests PRIVATE saccade_test_harness opencv_imgproc)
   add_dependencies(saccade_attention_tests saccade_attention)
   target_compile_definitions(saccade_attention_tests PRIVATE
     SACCADE_TEST_PLUGIN="$<TARGET_FILE:saccade_attention>")

@@ -1,6 +1,6 @@
 // Tests of saccade.attention.boxes through the plugin ABI: two blobs with hand-computed
 // extents, means and peaks; ranking, scaling, min_area, connectivity, empty maps.
-#include "test_support.hpp"
+#include <saccade/test/harness.hpp>
 
 #include <opencv2/imgproc.hpp>
 

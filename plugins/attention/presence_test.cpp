@@ -1,6 +1,6 @@
 // Tests of saccade.attention.presence through the plugin ABI: the decision's truth table,
 // attributes on the boxes, keep = present, attribute overwrite and overflow.
-#include "test_support.hpp"
+#include <saccade/test/harness.hpp>
 
 using namespace saccade::test;
 
