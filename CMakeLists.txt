@@ -14,8 +14,10 @@ include(CTest)
 
 option(SACCADE_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 if(SACCADE_SANITIZE)
-  # -O1 as AddressSanitizer recommends: -O0 makes the simulator's renders too slow for the suite.
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined -O1)
+  # -O0 with line tables only (-g1): half the compile time of -O1 -g, which matters since every
+  # target is built twice in CI. The simulator's render loops are the exception (-O1 in
+  # plugins/sim), or its renders make the suite slow.
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined -g1)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

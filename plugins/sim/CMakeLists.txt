@@ -9,6 +9,9 @@ file(GLOB _sim_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 list(FILTER _sim_sources EXCLUDE REGEX "_test\\.cpp$")
 add_library(saccade_sim STATIC ${_sim_sources})
 set_target_properties(saccade_sim PROPERTIES POSITION_INDEPENDENT_CODE ON)
+if(SACCADE_SANITIZE)
+  target_compile_options(saccade_sim PRIVATE -O1)  # see the top-level CMakeLists.txt
+endif()
 target_include_directories(saccade_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(saccade_sim PUBLIC Eigen3::Eigen opencv_core opencv_imgproc opencv_imgcodecs
   PRIVATE yaml-cpp nlohmann_json::nlohmann_json PkgConfig::SNDFILE PkgConfig::SAMPLERATE)
