@@ -9,14 +9,13 @@ if(BUILD_TESTING)
   if(SACCADE_IMAGE_TESTS)
     add_executable(saccade_image_tests ${CMAKE_SOURCE_DIR}/tests/doctest_main.cpp
       ${SACCADE_IMAGE_TESTS})
-    target_link_libraries(saccade_image_tests PRIVATE saccade_core doctest::doctest
-      opencv_core opencv_imgproc)
+    target_link_libraries(saccade_image_tests PRIVATE saccade_test_harness opencv_imgproc)
     # A test-only library exercising plugin.hpp; kept out of the plugin directory.
     saccade_add_plugin(NAME saccade_sdk_probe SOURCES plugin_hpp_probe.cpp
       OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
     add_dependencies(saccade_image_tests saccade_image saccade_sdk_probe)
     target_compile_definitions(saccade_image_tests PRIVATE
-      SACCADE_IMAGE_PLUGIN="$<TARGET_FILE:saccade_image>"
+      SACCADE_TEST_PLUGIN="$<TARGET_FILE:saccade_image>"
       SACCADE_SDK_PROBE_PLUGIN="$<TARGET_FILE:saccade_sdk_probe>")
     add_test(NAME image COMMAND saccade_image_tests)
   endif()

@@ -1,6 +1,6 @@
 // Tests of saccade.image.convert through the plugin ABI, against OpenCV's cvtColor and
 // hand-computed depth and gray-level cases.
-#include "test_support.hpp"
+#include <saccade/test/harness.hpp>
 
 #include <opencv2/imgproc.hpp>
 

@@ -1,6 +1,6 @@
 // Tests of saccade.image.normalize through the plugin ABI, against cv::normalize and
 // hand-computed cases (flat images, NaN pixels, scale mode).
-#include "test_support.hpp"
+#include <saccade/test/harness.hpp>
 
 #include <cmath>
 

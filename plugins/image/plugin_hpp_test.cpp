@@ -1,10 +1,11 @@
 // Tests of the C++ authoring layer (sdk/include/saccade/plugin.hpp) and the cv::Mat views
 // (opencv.hpp), through the real ABI: the probe library built from plugin_hpp_probe.cpp and the
 // saccade_image library are loaded with saccade::host::Library like any plugin.
-#include "test_support.hpp"
+#include <saccade/test/harness.hpp>
 
 #include <cmath>
 #include <cstring>
+#include <functional>
 
 using namespace saccade::test;
 using saccade::host::Library;
@@ -12,12 +13,6 @@ using saccade::host::NodeError;
 
 namespace {
 const char* kProbe = "org.saccade.test.probe";
-
-std::vector<float> values_of(const PacketRef& p) {
-  REQUIRE(p);
-  REQUIRE(p.vector());
-  return std::vector<float>(p.vector()->data, p.vector()->data + p.vector()->count);
-}
 
 std::string error_of(const std::function<void()>& f, saccade_status_t* status = nullptr) {
   try {
@@ -29,14 +24,10 @@ std::string error_of(const std::function<void()>& f, saccade_status_t* status = 
   FAIL("expected a NodeError");
   return "";
 }
-
-bool contains(const std::string& s, const std::string& part) {
-  return s.find(part) != std::string::npos;
-}
 }  // namespace
 
 TEST_CASE("plugin.hpp: the macro's descriptors pass the host's checks, with every field set") {
-  for (const char* path : {SACCADE_SDK_PROBE_PLUGIN, SACCADE_IMAGE_PLUGIN}) {
+  for (const char* path : {SACCADE_SDK_PROBE_PLUGIN, SACCADE_TEST_PLUGIN}) {
     CAPTURE(path);
     auto lib = Library::open(path);
     CHECK(lib->entry().struct_size == sizeof(saccade_entry_t));
@@ -55,7 +46,7 @@ TEST_CASE("plugin.hpp: the macro's descriptors pass the host's checks, with ever
       }
     }
   }
-  auto lib = Library::open(SACCADE_IMAGE_PLUGIN);
+  auto lib = Library::open(SACCADE_TEST_PLUGIN);
   CHECK(std::string(lib->entry().library_name) == "saccade-image");
   CHECK(lib->descriptors().size() == 5);
 }

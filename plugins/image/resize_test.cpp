@@ -1,5 +1,5 @@
 // Tests of saccade.image.resize through the plugin ABI, against cv::resize on packed copies.
-#include "test_support.hpp"
+#include <saccade/test/harness.hpp>
 
 #include <opencv2/imgproc.hpp>
 

@@ -1,6 +1,6 @@
 // Tests of saccade.image.temporal_blend through the plugin ABI: hand-computed sequences, an
 // independent running average in double precision, depth holes, reset and format changes.
-#include "test_support.hpp"
+#include <saccade/test/harness.hpp>
 
 #include <opencv2/imgproc.hpp>
 

@@ -1,6 +1,6 @@
 // Tests of saccade.image.threshold through the plugin ABI, against cv::threshold
 // (THRESH_BINARY, THRESH_TOZERO) and hand-computed cases.
-#include "test_support.hpp"
+#include <saccade/test/harness.hpp>
 
 #include <opencv2/imgproc.hpp>
 
