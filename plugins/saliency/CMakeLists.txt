@@ -1,6 +1,8 @@
-# saccade_saliency: static visual saliency nodes (spectral_residual, depth_bias).
+# saccade_saliency: visual saliency nodes: spectral_residual and depth_bias (Ratajczak et al.
+# 2016), center_surround and gabor_orientation (BILAS, Frintrop et al.).
 saccade_add_plugin(NAME saccade_saliency
-  SOURCES plugin.cpp spectral_residual.cpp depth_bias.cpp
+  SOURCES plugin.cpp spectral_residual.cpp depth_bias.cpp center_surround.cpp
+    gabor_orientation.cpp
   LIBRARIES opencv_core opencv_imgproc)
 set_property(GLOBAL APPEND PROPERTY SACCADE_FIRST_PARTY_PLUGINS saccade_saliency)
 
@@ -21,7 +23,8 @@ if(BUILD_TESTING)
     target_compile_definitions(saccade_saliency_tests PRIVATE
       SACCADE_TEST_PLUGIN="$<TARGET_FILE:saccade_saliency>"
       SACCADE_SALIENCY_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
-      SACCADE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+      SACCADE_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+      SACCADE_TEST_DIR="${CMAKE_CURRENT_BINARY_DIR}/test_scratch")
     add_test(NAME saliency COMMAND saccade_saliency_tests)
   endif()
 endif()
