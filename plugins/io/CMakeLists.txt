@@ -22,12 +22,12 @@ if(BUILD_TESTING)
     endif()
   endforeach()
   add_executable(saccade_io_tests ${CMAKE_SOURCE_DIR}/tests/doctest_main.cpp ${_io_tests})
-  target_link_libraries(saccade_io_tests PRIVATE saccade_core doctest::doctest opencv_core
-    opencv_imgproc opencv_imgcodecs opencv_videoio PkgConfig::SNDFILE nlohmann_json::nlohmann_json)
+  target_link_libraries(saccade_io_tests PRIVATE saccade_test_harness opencv_imgproc
+    opencv_imgcodecs opencv_videoio PkgConfig::SNDFILE nlohmann_json::nlohmann_json)
   add_dependencies(saccade_io_tests saccade_io)
   target_compile_definitions(saccade_io_tests PRIVATE
-    SACCADE_IO_PLUGIN="$<TARGET_FILE:saccade_io>"
-    SACCADE_IO_TEST_DIR="${CMAKE_CURRENT_BINARY_DIR}/test-files")
+    SACCADE_TEST_PLUGIN="$<TARGET_FILE:saccade_io>"
+    SACCADE_TEST_DIR="${CMAKE_CURRENT_BINARY_DIR}/test-files")
   add_test(NAME io COMMAND saccade_io_tests)
 endif()
 
@@ -44,13 +44,12 @@ if(PCL_FOUND)
   if(BUILD_TESTING)
     add_executable(saccade_io_pcl_tests ${CMAKE_SOURCE_DIR}/tests/doctest_main.cpp
       pcd_source_test.cpp pcd_writer_test.cpp)
-    target_link_libraries(saccade_io_pcl_tests PRIVATE saccade_core doctest::doctest opencv_core
-      ${PCL_LIBRARIES})
+    target_link_libraries(saccade_io_pcl_tests PRIVATE saccade_test_harness ${PCL_LIBRARIES})
     target_include_directories(saccade_io_pcl_tests SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
     add_dependencies(saccade_io_pcl_tests saccade_io_pcl)
     target_compile_definitions(saccade_io_pcl_tests PRIVATE
-      SACCADE_IO_PLUGIN="$<TARGET_FILE:saccade_io_pcl>"
-      SACCADE_IO_TEST_DIR="${CMAKE_CURRENT_BINARY_DIR}/test-files-pcl")
+      SACCADE_TEST_PLUGIN="$<TARGET_FILE:saccade_io_pcl>"
+      SACCADE_TEST_DIR="${CMAKE_CURRENT_BINARY_DIR}/test-files-pcl")
     add_test(NAME io_pcl COMMAND saccade_io_pcl_tests)
   endif()
 else()

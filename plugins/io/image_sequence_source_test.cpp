@@ -1,6 +1,6 @@
 // Tests of saccade.io.image_sequence_source through the plugin ABI: files written with
 // cv::imwrite must come back pixel for pixel, in order, with the documented timestamps.
-#include "test_support.hpp"
+#include <saccade/test/harness.hpp>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>

@@ -1,6 +1,6 @@
 // Tests of saccade.io.jsonl_writer through the plugin ABI: the lines it writes are parsed back
 // with nlohmann::json and compared field by field with the packets sent.
-#include "test_support.hpp"
+#include <saccade/test/harness.hpp>
 
 #include <nlohmann/json.hpp>
 

@@ -1,7 +1,7 @@
 // Tests of saccade.io.overlay through the plugin ABI: box and ellipse pixels have the drawing
 // color where hand geometry puts them, and the heat map blend equals a hand computation with
 // cv::applyColorMap's color of each normalized value.
-#include "test_support.hpp"
+#include <saccade/test/harness.hpp>
 
 #include <opencv2/imgproc.hpp>
 
@@ -41,7 +41,7 @@ TEST_CASE("overlay: a box edge has the box color, its inside keeps the image; gr
   auto node = h.make(kId, {{"color", "[10, 20, 250]"}, {"thickness", "1"}, {"labels", "false"},
                            {"scores", "false"}});
   const cv::Mat gray(40, 50, CV_8UC1, cv::Scalar(77));
-  auto out = node->process({{h.image(gray, SACCADE_PIXEL_GRAY8)},
+  auto out = node->process({{h.image(gray, SACCADE_PIXEL_GRAY8, 8)},
                             {objects_with_box(h, 10, 5, 20, 15, false)}, {}},
                            0).outputs[0];
   REQUIRE(out.image()->format == SACCADE_PIXEL_BGR8);
@@ -61,7 +61,7 @@ TEST_CASE("overlay: an `ellipse` attribute draws the inscribed ellipse, not the 
   auto node = h.make(kId, {{"thickness", "1"}, {"labels", "false"}, {"scores", "false"}});
   const cv::Mat bgr(40, 40, CV_8UC3, cv::Scalar(0, 0, 0));
   // Box 5..25 x 5..25: inscribed circle centred at (15, 15), radius 10.
-  auto out = node->process({{h.image(bgr, SACCADE_PIXEL_BGR8)},
+  auto out = node->process({{h.image(bgr, SACCADE_PIXEL_BGR8, 8)},
                             {objects_with_box(h, 5, 5, 21, 21, true)}, {}},
                            0).outputs[0];
   const cv::Mat m = mat_of(out);
@@ -78,8 +78,8 @@ TEST_CASE("overlay: the heat map blend matches a hand computation") {
   const cv::Mat image(1, 3, CV_8UC3, cv::Scalar(100, 150, 200));
   // Map values 2, 4, 6 normalize to 0, 127.5 → 128 (rounded), 255.
   const cv::Mat map = (cv::Mat_<float>(1, 3) << 2.0f, 4.0f, 6.0f);
-  auto out = node->process({{h.image(image, SACCADE_PIXEL_BGR8)}, {},
-                            {h.image(map, SACCADE_PIXEL_GRAY32F)}},
+  auto out = node->process({{h.image(image, SACCADE_PIXEL_BGR8, 8)}, {},
+                            {h.image(map, SACCADE_PIXEL_GRAY32F, 8)}},
                            0).outputs[0];
   const cv::Mat m = mat_of(out);
   const int levels[3] = {0, 128, 255};
@@ -99,8 +99,8 @@ TEST_CASE("overlay: a smaller map is resized to the image; labels are drawn in t
   auto node = h.make(kId, {{"alpha", "1"}, {"colormap", "hot"}});
   const cv::Mat image(20, 20, CV_8UC3, cv::Scalar(0, 0, 0));
   const cv::Mat map(5, 5, CV_32FC1, cv::Scalar(3.0f));  // constant → level 0 everywhere
-  auto out = node->process({{h.image(image, SACCADE_PIXEL_BGR8)}, {},
-                            {h.image(map, SACCADE_PIXEL_GRAY32F)}},
+  auto out = node->process({{h.image(image, SACCADE_PIXEL_BGR8, 8)}, {},
+                            {h.image(map, SACCADE_PIXEL_GRAY32F, 8)}},
                            0).outputs[0];
   const cv::Mat m = mat_of(out);
   REQUIRE(m.size() == cv::Size(20, 20));
@@ -108,7 +108,7 @@ TEST_CASE("overlay: a smaller map is resized to the image; labels are drawn in t
 
   auto labelled = h.make(kId, {{"color", "[255, 0, 0]"}});
   const cv::Mat big(60, 80, CV_8UC3, cv::Scalar(0, 0, 0));
-  const cv::Mat drawn = mat_of(labelled->process({{h.image(big, SACCADE_PIXEL_BGR8)},
+  const cv::Mat drawn = mat_of(labelled->process({{h.image(big, SACCADE_PIXEL_BGR8, 8)},
                                                   {objects_with_box(h, 10, 30, 40, 20, false)},
                                                   {}}, 0).outputs[0]);
   // Text "#1 0.90" sits above the box (rows < 30); some of its pixels are blue.
@@ -123,8 +123,8 @@ TEST_CASE("overlay: a map that is not GRAY32F is refused naming the port") {
   Harness h;
   auto node = h.make(kId);
   try {
-    node->process({{h.image(cv::Mat(2, 2, CV_8UC3, cv::Scalar(0)), SACCADE_PIXEL_BGR8)}, {},
-                   {h.image(cv::Mat(2, 2, CV_8UC1, cv::Scalar(0)), SACCADE_PIXEL_GRAY8)}},
+    node->process({{h.image(cv::Mat(2, 2, CV_8UC3, cv::Scalar(0)), SACCADE_PIXEL_BGR8, 8)}, {},
+                   {h.image(cv::Mat(2, 2, CV_8UC1, cv::Scalar(0)), SACCADE_PIXEL_GRAY8, 8)}},
                   0);
     FAIL("expected an error");
   } catch (const saccade::host::NodeError& e) {

@@ -1,6 +1,6 @@
 // Tests of saccade.io.pcd_source through the plugin ABI: clouds saved with PCL's own writer
 // (ascii and binary, organized and not, with intensity or color) come back point for point.
-#include "test_support.hpp"
+#include <saccade/test/harness.hpp>
 
 #include <pcl/io/pcd_io.h>
 #include <pcl/point_types.h>

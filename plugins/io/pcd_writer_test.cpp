@@ -1,6 +1,6 @@
 // Tests of saccade.io.pcd_writer through the plugin ABI: the files it writes are read back with
 // PCL's own reader and compared point for point; bad patterns give messages naming them.
-#include "test_support.hpp"
+#include <saccade/test/harness.hpp>
 
 #include <pcl/io/pcd_io.h>
 #include <pcl/point_types.h>

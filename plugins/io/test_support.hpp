@@ -1,6 +1,8 @@
-// Test helpers for the I/O nodes: load a plugin library through the real ABI, create node
-// instances with textual params, run sources until the end of the stream, build input packets,
-// and give each test case its own empty scratch folder.
+// Test helpers once of the I/O nodes, now used only by plugins/drivers' tests (through their
+// include path): the io tests use the shared tests/support/include/saccade/test/harness.hpp,
+// and this file goes once the drivers tests do too. Loads a plugin library through the real
+// ABI, creates node instances with textual params, runs sources until the end of the stream,
+// builds input packets, and gives each test case its own empty scratch folder.
 #pragma once
 
 #include <saccade/host/library.hpp>

@@ -1,7 +1,7 @@
 // Tests of saccade.io.video_source through the plugin ABI: a video written with
 // cv::VideoWriter must decode to the frames OpenCV's own VideoCapture gives, with timestamps at
 // the file's (or the given) frame rate.
-#include "test_support.hpp"
+#include <saccade/test/harness.hpp>
 
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>

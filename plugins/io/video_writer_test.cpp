@@ -1,7 +1,7 @@
 // Tests of saccade.io.video_writer through the plugin ABI: the video it writes is read back with
 // cv::VideoCapture (frame count, size, content close to the input under MJPG compression); a
 // frame of another size and an unwritable path are refused with messages.
-#include "test_support.hpp"
+#include <saccade/test/harness.hpp>
 
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
@@ -23,10 +23,10 @@ TEST_CASE("video_writer: MJPG frames read back with VideoCapture; gray frames be
   Harness h;
   const std::string file = (dir / "out/run.avi").string();
   auto node = h.make(kId, {{"path", file}, {"fourcc", "MJPG"}, {"fps", "12"}});
-  for (int k = 0; k < 4; ++k) node->process({{h.image(frame(k), SACCADE_PIXEL_BGR8)}}, 0);
+  for (int k = 0; k < 4; ++k) node->process({{h.image(frame(k), SACCADE_PIXEL_BGR8, 8)}}, 0);
   cv::Mat gray;
   cv::cvtColor(frame(4), gray, cv::COLOR_BGR2GRAY);
-  node->process({{h.image(gray, SACCADE_PIXEL_GRAY8)}}, 0);
+  node->process({{h.image(gray, SACCADE_PIXEL_GRAY8, 8)}}, 0);
   node->stop();
 
   cv::VideoCapture c(file);
@@ -56,9 +56,9 @@ TEST_CASE("video_writer: a frame of another size, a bad fourcc and an unwritable
   Harness h;
   const std::string file = (dir / "run.avi").string();
   auto node = h.make(kId, {{"path", file}});
-  node->process({{h.image(frame(0), SACCADE_PIXEL_BGR8)}}, 0);
+  node->process({{h.image(frame(0), SACCADE_PIXEL_BGR8, 8)}}, 0);
   try {
-    node->process({{h.image(cv::Mat(10, 20, CV_8UC3, cv::Scalar(0)), SACCADE_PIXEL_BGR8)}}, 0);
+    node->process({{h.image(cv::Mat(10, 20, CV_8UC3, cv::Scalar(0)), SACCADE_PIXEL_BGR8, 8)}}, 0);
     FAIL("expected an error");
   } catch (const saccade::host::NodeError& e) {
     CHECK(e.status() == SACCADE_ERROR_BAD_INPUT);
@@ -71,7 +71,7 @@ TEST_CASE("video_writer: a frame of another size, a bad fourcc and an unwritable
   write_text(dir / "plain", "a file");
   auto blocked = h.make(kId, {{"path", (dir / "plain/run.avi").string()}});
   try {
-    blocked->process({{h.image(frame(0), SACCADE_PIXEL_BGR8)}}, 0);
+    blocked->process({{h.image(frame(0), SACCADE_PIXEL_BGR8, 8)}}, 0);
     FAIL("expected an error");
   } catch (const saccade::host::NodeError& e) {
     CHECK(e.status() == SACCADE_ERROR_IO);

@@ -1,6 +1,6 @@
 // Tests of saccade.io.wav_source through the plugin ABI: a file written with libsndfile must
 // come back sample for sample, in blocks, with timestamps from the sample position.
-#include "test_support.hpp"
+#include <saccade/test/harness.hpp>
 
 #include <sndfile.h>
 

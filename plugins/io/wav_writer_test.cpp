@@ -1,7 +1,7 @@
 // Tests of saccade.io.wav_writer through the plugin ABI: what it writes is read back with
 // libsndfile (float exactly, 16-bit PCM within 1/32768), the file is complete after every block
 // even before the writer closes it, and a block of another rate or channel count is refused.
-#include "test_support.hpp"
+#include <saccade/test/harness.hpp>
 
 #include <sndfile.h>
 
