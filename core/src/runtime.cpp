@@ -653,6 +653,88 @@ saccade_status_t NodeInstance::process_into(const std::vector<std::vector<Packet
   return status;
 }
 
+namespace {
+// A node's extension table, if it is at least as large as this host's definition.
+template <class Ext>
+const Ext* node_extension(const saccade_node_t* node, const char* id) {
+  if (!node || !node->get_extension) return nullptr;
+  const auto* ext = static_cast<const Ext*>(node->get_extension(node, id));
+  return ext && ext->struct_size >= sizeof(Ext) ? ext : nullptr;
+}
+}  // namespace
+
+const saccade_ext_state_t* NodeInstance::state_extension() const {
+  return node_extension<saccade_ext_state_t>(node_, SACCADE_EXT_STATE);
+}
+const saccade_ext_train_t* NodeInstance::train_extension() const {
+  return node_extension<saccade_ext_train_t>(node_, SACCADE_EXT_TRAIN);
+}
+
+namespace {
+[[noreturn]] void throw_missing(const NodeInstance& node, const char* ext, const char* what) {
+  throw NodeError(SACCADE_ERROR_UNSUPPORTED,
+                  node.name() + ": node '" + node.descriptor().id + "' does not offer " + ext +
+                      " (" + what + ")");
+}
+}  // namespace
+
+#define SACCADE_EXTENSION_CALL(ext, call, ...)                                          \
+  do {                                                                                \
+    auto& s = *state_;                                                                \
+    s.error_set = false;                                                              \
+    const saccade_status_t status = ext->call(node_, __VA_ARGS__);                    \
+    if (status < 0) throw_status(s.options.name, #call, status, s.error_set, s.last_error); \
+  } while (0)
+
+void NodeInstance::save_model(const std::string& path) {
+  const saccade_ext_state_t* ext = state_extension();
+  if (!ext) throw_missing(*this, SACCADE_EXT_STATE, "saving a model");
+  SACCADE_EXTENSION_CALL(ext, save, path.c_str());
+}
+
+void NodeInstance::load_model(const std::string& path) {
+  const saccade_ext_state_t* ext = state_extension();
+  if (!ext) throw_missing(*this, SACCADE_EXT_STATE, "loading a model");
+  SACCADE_EXTENSION_CALL(ext, load, path.c_str());
+}
+
+void NodeInstance::train_begin(const std::vector<std::string>& classes, uint32_t sample_count) {
+  const saccade_ext_train_t* ext = train_extension();
+  if (!ext) throw_missing(*this, SACCADE_EXT_TRAIN, "training");
+  std::vector<const char*> names;
+  for (const std::string& c : classes) names.push_back(c.c_str());
+  SACCADE_EXTENSION_CALL(ext, begin, names.data(), uint32_t(names.size()), sample_count);
+}
+
+void NodeInstance::train_add(const std::vector<std::vector<PacketRef>>& inputs, uint32_t label) {
+  const saccade_ext_train_t* ext = train_extension();
+  if (!ext) throw_missing(*this, SACCADE_EXT_TRAIN, "training");
+  auto& s = *state_;
+  if (inputs.size() > s.inputs.size())
+    throw NodeError(SACCADE_ERROR_INVALID_ARGUMENT,
+                    s.options.name + ": " + std::to_string(inputs.size()) +
+                        " inputs given, the node has " + std::to_string(s.inputs.size()));
+  for (size_t i = 0; i < s.inputs.size(); ++i) {
+    auto& list = s.c_input_packets[i];
+    list.clear();
+    if (i < inputs.size())
+      for (const PacketRef& p : inputs[i])
+        if (p) list.push_back(p.get());
+    s.c_inputs[i] = saccade_input_t{uint32_t(list.size()), list.data()};
+  }
+  SACCADE_EXTENSION_CALL(ext, add, s.c_inputs.data(), uint32_t(s.c_inputs.size()), label);
+}
+
+void NodeInstance::train_fit() {
+  const saccade_ext_train_t* ext = train_extension();
+  if (!ext) throw_missing(*this, SACCADE_EXT_TRAIN, "training");
+  auto& s = *state_;
+  s.error_set = false;
+  const saccade_status_t status = ext->fit(node_);
+  if (status < 0) throw_status(s.options.name, "fit", status, s.error_set, s.last_error);
+}
+#undef SACCADE_EXTENSION_CALL
+
 const saccade_node_descriptor_t& NodeInstance::descriptor() const { return *state_->info->descriptor; }
 const std::string& NodeInstance::name() const { return state_->options.name; }
 const saccade_host_t* NodeInstance::host() const { return &state_->host; }

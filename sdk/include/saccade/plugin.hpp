@@ -4,17 +4,25 @@
 //   static saccade::Description describe();          // ports, params, metadata: once, as data
 //   explicit MyNode(const saccade::Params& params);  // optional; reads typed params
 //   void process(saccade::Context& ctx);             // or returns saccade_status_t
-// and optionally start(), stop(), reset() and get_extension(const char*). One macro,
+// and optionally start(), stop(), reset() and get_extension(const char*). A node becomes
+// trainable by defining (the layer then offers saccade.ext.state/1 and saccade.ext.train/1):
+//   void save(const std::string& path);   void load(const std::string& path);   // the model
+//   void train_begin(const std::vector<std::string>& classes);  // or (classes, sample_count)
+//   void train_add(saccade::Context& ctx, uint32_t label);  // ctx.input(...) as in process
+//   void train_fit();
+//   static constexpr uint32_t train_flags = SACCADE_TRAIN_INCREMENTAL;  // optional
+//   static constexpr const char* model_param = "model";                 // optional
+// save and load alone give only the state extension. One macro,
 //   SACCADE_PLUGIN("my-lib", "1.0.0", MyNode, OtherNode)
 // in one source file of the library defines the exported `saccade_entry`. Libraries with one
 // node per source file use SACCADE_NODE_CLASS in each file and SACCADE_PLUGIN_NODES once.
 //
-// Exceptions thrown by the constructor, process, start, stop or reset never cross the ABI: they
-// become a status with their message (saccade::Error(status, msg) → status,
-// std::invalid_argument → SACCADE_ERROR_INVALID_ARGUMENT, std::bad_alloc → OUT_OF_MEMORY,
-// anything else → SACCADE_ERROR_INTERNAL). The host has already checked every param's type and
-// range against the description; a node checks only rules across params (by throwing
-// std::invalid_argument from its constructor).
+// Exceptions thrown by the constructor, process, start, stop, reset or the state and train
+// methods never cross the ABI: they become a status with their message (saccade::Error(status,
+// msg) → status, std::invalid_argument → SACCADE_ERROR_INVALID_ARGUMENT, std::bad_alloc →
+// OUT_OF_MEMORY, anything else → SACCADE_ERROR_INTERNAL). The host has already checked every
+// param's type and range against the description; a node checks only rules across params (by
+// throwing std::invalid_argument from its constructor).
 //
 // Minimal node:
 //   class Invert : public saccade::Node {
@@ -949,6 +957,7 @@ struct Adapter {
     saccade_node_t node{};
     const saccade_host_t* host = nullptr;
     std::unique_ptr<T> object;
+    uint32_t class_count = 0;  // of the current training session
   };
 
   static const saccade_node_t* create(const saccade_host_t* host, const saccade_value_t* params,
@@ -1018,18 +1027,120 @@ struct Adapter {
     delete static_cast<Instance*>(node->node_data);
   }
   static const void* get_extension(const saccade_node_t* node, const char* id) noexcept {
+    if (!id) return nullptr;
     if constexpr (requires(T& t, const char* s) { t.get_extension(s); }) {
       try {
-        return id ? self(node).object->get_extension(id) : nullptr;
+        if (const void* ext = self(node).object->get_extension(id)) return ext;
       } catch (...) {
         return nullptr;
       }
+    }
+    // Function-local tables: a node without the methods never instantiates them.
+    if constexpr (kHasState) {
+      static const saccade_ext_state_t state{sizeof(saccade_ext_state_t), model_param(), &save,
+                                             &load};
+      if (std::strcmp(id, SACCADE_EXT_STATE) == 0) return &state;
+    }
+    if constexpr (kHasTrain) {
+      static const saccade_ext_train_t train{sizeof(saccade_ext_train_t), train_flags(),
+                                             &train_begin, &train_add, &train_fit};
+      if (std::strcmp(id, SACCADE_EXT_TRAIN) == 0) return &train;
+    }
+    (void)node;
+    return nullptr;
+  }
+
+  // State and train extensions, when T defines the methods.
+  static constexpr bool kHasState = requires(T& t, const std::string& path) {
+    t.save(path);
+    t.load(path);
+  };
+  static constexpr bool kBeginWithCount =
+      requires(T& t, const std::vector<std::string>& c, uint32_t n) { t.train_begin(c, n); };
+  static constexpr bool kHasTrain =
+      kHasState &&
+      (kBeginWithCount ||
+       requires(T& t, const std::vector<std::string>& c) { t.train_begin(c); }) &&
+      requires(T& t, Context& ctx, uint32_t label) {
+        t.train_add(ctx, label);
+        t.train_fit();
+      };
+  static constexpr const char* model_param() {
+    if constexpr (requires { T::model_param; }) {
+      return T::model_param;
     } else {
-      (void)node;
-      (void)id;
       return nullptr;
     }
   }
+  static constexpr uint32_t train_flags() {
+    if constexpr (requires { T::train_flags; }) {
+      return T::train_flags;
+    } else {
+      return 0;
+    }
+  }
+
+  static saccade_status_t save(const saccade_node_t* node, const char* path) noexcept {
+    Instance& i = self(node);
+    return guarded(i.host, [&] {
+      if (!path || !*path) throw Error(SACCADE_ERROR_INVALID_ARGUMENT, "save: empty path");
+      return call_status([&] { return i.object->save(std::string(path)); });
+    });
+  }
+  static saccade_status_t load(const saccade_node_t* node, const char* path) noexcept {
+    Instance& i = self(node);
+    return guarded(i.host, [&] {
+      if (!path || !*path) throw Error(SACCADE_ERROR_INVALID_ARGUMENT, "load: empty path");
+      return call_status([&] { return i.object->load(std::string(path)); });
+    });
+  }
+  static saccade_status_t train_begin(const saccade_node_t* node, const char* const* names,
+                                      uint32_t class_count, uint32_t sample_count) noexcept {
+    Instance& i = self(node);
+    return guarded(i.host, [&] {
+      if (class_count < 2 || !names)
+        throw Error(SACCADE_ERROR_INVALID_ARGUMENT,
+                    "train begin: need at least 2 classes, got " + std::to_string(class_count));
+      std::vector<std::string> classes;
+      for (uint32_t k = 0; k < class_count; ++k) {
+        if (!names[k])
+          throw Error(SACCADE_ERROR_INVALID_ARGUMENT,
+                      "train begin: class name " + std::to_string(k) + " is NULL");
+        classes.emplace_back(names[k]);
+      }
+      i.class_count = class_count;
+      if constexpr (kBeginWithCount) {
+        return call_status([&] { return i.object->train_begin(classes, sample_count); });
+      } else {
+        (void)sample_count;
+        return call_status([&] { return i.object->train_begin(classes); });
+      }
+    });
+  }
+  static saccade_status_t train_add(const saccade_node_t* node, const saccade_input_t* inputs,
+                                    uint32_t input_count, uint32_t label) noexcept {
+    Instance& i = self(node);
+    return guarded(i.host, [&] {
+      if (input_count > 0 && !inputs)
+        throw Error(SACCADE_ERROR_INVALID_ARGUMENT, "train add: inputs is NULL");
+      if (label >= i.class_count)
+        throw Error(SACCADE_ERROR_INVALID_ARGUMENT,
+                    "train add: label " + std::to_string(label) + " is not below the " +
+                        std::to_string(i.class_count) + " classes given to begin");
+      // Same view as process, without outputs: train_add reads inputs only.
+      saccade_process_args_t args{};
+      args.struct_size = sizeof args;
+      args.inputs = inputs;
+      args.input_count = input_count;
+      Context ctx(descriptor(), i.host, &args);
+      return call_status([&] { return i.object->train_add(ctx, label); });
+    });
+  }
+  static saccade_status_t train_fit(const saccade_node_t* node) noexcept {
+    Instance& i = self(node);
+    return guarded(i.host, [&] { return call_status([&] { return i.object->train_fit(); }); });
+  }
+
 };
 
 // Type-erased node class: what a library's factory needs to describe and create one node.

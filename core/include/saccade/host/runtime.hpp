@@ -155,6 +155,19 @@ class NodeInstance {
   saccade_status_t process_into(const std::vector<std::vector<PacketRef>>& inputs,
                                 int64_t timestamp_ns, std::vector<PacketRef>& outputs);
 
+  // Extensions saccade.ext.state/1 and saccade.ext.train/1 (ABI 1.2), NULL when the node
+  // lacks one or offers a table smaller than this host's 1.2 definition.
+  const saccade_ext_state_t* state_extension() const;
+  const saccade_ext_train_t* train_extension() const;
+  // Model file and training calls. Each throws NodeError naming the node and the call: with
+  // SACCADE_ERROR_UNSUPPORTED when the node lacks the extension, otherwise with the plugin's
+  // message. train_add takes one packet list per input port, like process.
+  void save_model(const std::string& path);
+  void load_model(const std::string& path);
+  void train_begin(const std::vector<std::string>& classes, uint32_t sample_count);
+  void train_add(const std::vector<std::vector<PacketRef>>& inputs, uint32_t label);
+  void train_fit();
+
   const saccade_node_descriptor_t& descriptor() const;
   const std::string& name() const;
   const saccade_node_t* raw() const { return node_; }
