@@ -152,4 +152,117 @@ inline void set_name(const saccade_vector_t& v, uint32_t index, const std::strin
   slot[n] = '\0';
 }
 
+// ---- Shared by saccade.fusion.uniqueness and saccade.fusion.itti_normalize ------------------
+
+// Copies `in` into `out` (CV_32F, same size) with NaN, ±Inf and negative values replaced by 0:
+// the maps these nodes weigh are non-negative responses, and a negative value carries no
+// saliency. Returns the range of the result.
+inline Range copy_clipped(const ImageView& in, cv::Mat& out) {
+  out.create(static_cast<int>(in.height()), static_cast<int>(in.width()), CV_32F);
+  constexpr float finite_max = std::numeric_limits<float>::max();
+  for (uint32_t y = 0; y < in.height(); ++y) {
+    const float* s = in.row<float>(y);
+    float* d = out.ptr<float>(static_cast<int>(y));
+    // NaN compares false, so it becomes 0 too; written without branches so that it vectorizes.
+    for (uint32_t x = 0; x < in.width(); ++x) d[x] = (s[x] > 0 && s[x] <= finite_max) ? s[x] : 0;
+  }
+  return range_of(out);
+}
+
+// A clipped copy of `in` at `size` in `out` (through `scratch` when resizing). Returns its
+// range; `nonzero()` is false when it carries nothing (then `out` is unspecified).
+inline Range prepare_clipped(const ImageView& in, cv::Size size, int interpolation,
+                             cv::Mat& scratch, cv::Mat& out) {
+  const bool same_size = static_cast<int>(in.width()) == size.width &&
+                         static_cast<int>(in.height()) == size.height;
+  Range r = copy_clipped(in, same_size ? out : scratch);
+  if (!r.nonzero() || same_size) return r;
+  cv::resize(scratch, out, size, 0, 0, interpolation);
+  return range_of(out);  // resizing can lose a lone non-zero pixel
+}
+
+// Sets every element of `m` to zero; cv::Mat::setTo allocates a scalar buffer on each call.
+inline void set_zero(cv::Mat& m) {
+  for (int y = 0; y < m.rows; ++y) std::memset(m.ptr(y), 0, m.cols * m.elemSize());
+}
+
+// The local maxima of a map that count for the weighting, as used by both nodes.
+struct Maxima {
+  uint32_t count = 0;  // local maxima with value ≥ the threshold
+  double sum = 0;      // sum of their values (one value per maximum, not per pixel)
+};
+
+// Finds the local maxima of `m` (CV_32F, values ≥ 0) with value ≥ `threshold` and > 0.
+// A local maximum is a regional maximum: a set of 8-connected pixels of one value (a single
+// pixel, or a plateau) whose every 8-neighbour outside the set, within the image, is lower. A
+// plateau therefore counts once, a flat shoulder beside a higher pixel never, and pixels beyond
+// the border are ignored (a peak on the border counts). `visited` and `stack` are scratch
+// buffers reused across calls. Written by hand: OpenCV has no regional-maximum operation, and a
+// 3×3 dilation alone would count every pixel of a plateau.
+inline Maxima find_maxima(const cv::Mat& m, float threshold, cv::Mat& visited,
+                          std::vector<cv::Point>& stack) {
+  Maxima found;
+  const int rows = m.rows, cols = m.cols;
+  visited.create(m.size(), CV_8U);
+  set_zero(visited);
+  const float floor = std::max(threshold, std::numeric_limits<float>::denorm_min());
+  // True if a pixel beside (x, y) within the image is higher than v.
+  const auto has_higher_neighbour = [&](int x, int y, float v) {
+    for (int yy = std::max(y - 1, 0); yy <= std::min(y + 1, rows - 1); ++yy) {
+      const float* r = m.ptr<float>(yy);
+      for (int xx = std::max(x - 1, 0); xx <= std::min(x + 1, cols - 1); ++xx)
+        if (r[xx] > v) return true;
+    }
+    return false;
+  };
+  for (int y = 0; y < rows; ++y) {
+    const float* row = m.ptr<float>(y);
+    for (int x = 0; x < cols; ++x) {
+      const float v = row[x];
+      if (!(v >= floor) || visited.at<uint8_t>(y, x)) continue;
+      if (has_higher_neighbour(x, y, v)) continue;  // cheap rejection of most pixels
+      // Flood the plateau of value v through (x, y); it is a maximum if no pixel of it has a
+      // higher neighbour.
+      bool is_max = true;
+      stack.clear();
+      stack.emplace_back(x, y);
+      visited.at<uint8_t>(y, x) = 1;
+      while (!stack.empty()) {
+        const cv::Point p = stack.back();
+        stack.pop_back();
+        if (is_max && has_higher_neighbour(p.x, p.y, v)) is_max = false;
+        for (int yy = std::max(p.y - 1, 0); yy <= std::min(p.y + 1, rows - 1); ++yy) {
+          const float* r = m.ptr<float>(yy);
+          uint8_t* seen = visited.ptr<uint8_t>(yy);
+          for (int xx = std::max(p.x - 1, 0); xx <= std::min(p.x + 1, cols - 1); ++xx)
+            if (!seen[xx] && r[xx] == v) {
+              seen[xx] = 1;
+              stack.emplace_back(xx, yy);
+            }
+        }
+      }
+      if (is_max) {
+        ++found.count;
+        found.sum += v;
+      }
+    }
+  }
+  return found;
+}
+
+// How the sum of the weighted maps is scaled at the end (uniqueness and itti_normalize).
+enum class FinalScale { inputs_max, one, none };
+inline const std::vector<std::string>& final_scale_labels() {
+  static const std::vector<std::string> labels = {"inputs_max", "one", "none"};
+  return labels;
+}
+
+// Multiplies `m` in place by k.
+inline void scale_into(cv::Mat& m, float k) {
+  for (int y = 0; y < m.rows; ++y) {
+    float* p = m.ptr<float>(y);
+    for (int x = 0; x < m.cols; ++x) p[x] *= k;
+  }
+}
+
 }  // namespace saccade::fusion
