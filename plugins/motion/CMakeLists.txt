@@ -10,11 +10,10 @@ if(BUILD_TESTING)
   if(SACCADE_MOTION_TESTS)
     add_executable(saccade_motion_tests ${CMAKE_SOURCE_DIR}/tests/doctest_main.cpp
       ${SACCADE_MOTION_TESTS})
-    target_link_libraries(saccade_motion_tests PRIVATE saccade_core doctest::doctest
-      opencv_core opencv_imgproc)
+    target_link_libraries(saccade_motion_tests PRIVATE saccade_test_harness opencv_imgproc)
     add_dependencies(saccade_motion_tests saccade_motion)
     target_compile_definitions(saccade_motion_tests PRIVATE
-      SACCADE_MOTION_PLUGIN="$<TARGET_FILE:saccade_motion>"
+      SACCADE_TEST_PLUGIN="$<TARGET_FILE:saccade_motion>"
       SACCADE_MOTION_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
     add_test(NAME motion COMMAND saccade_motion_tests)
   endif()

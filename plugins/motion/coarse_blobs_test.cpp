@@ -1,7 +1,7 @@
 // Tests of saccade.motion.coarse_blobs through the plugin ABI, on hand-computed cases: the band
 // of a moving block at its centroid column with sigma = sigma_at_1m / depth, blobs below
 // min_area dropped, nearer blobs wider, depth-only motion, the gate, first frame and reset.
-#include "test_support.hpp"
+#include <saccade/test/harness.hpp>
 
 #include <opencv2/imgproc.hpp>
 
@@ -61,7 +61,7 @@ int half_width(const cv::Mat& map) {
 }  // namespace
 
 TEST_CASE("coarse_blobs: a moving block gives a band at its centroid, sigma from its depth") {
-  Harness h(SACCADE_MOTION_PLUGIN);
+  Harness h;
   auto node = h.make(kId);
   Frames f{h, *node};
   // Frame 2 lights an 8x8 block at x 20..27, y 10..17: gray difference 255/255 = 1, depth
@@ -85,7 +85,7 @@ TEST_CASE("coarse_blobs: a moving block gives a band at its centroid, sigma from
 }
 
 TEST_CASE("coarse_blobs: blobs below min_area are dropped") {
-  Harness h(SACCADE_MOTION_PLUGIN);
+  Harness h;
   auto node = h.make(kId);
   Frames f{h, *node};
   cv::Mat small = gray64();
@@ -116,7 +116,7 @@ TEST_CASE("coarse_blobs: blobs below min_area are dropped") {
 }
 
 TEST_CASE("coarse_blobs: a nearer blob gives a wider band") {
-  Harness h(SACCADE_MOTION_PLUGIN);
+  Harness h;
   auto node = h.make(kId);
   Frames f{h, *node};
   cv::Mat lit = gray64();
@@ -144,7 +144,7 @@ TEST_CASE("coarse_blobs: a nearer blob gives a wider band") {
 }
 
 TEST_CASE("coarse_blobs: depth motion alone, and depth holes are not motion") {
-  Harness h(SACCADE_MOTION_PLUGIN);
+  Harness h;
   auto node = h.make(kId);
   Frames f{h, *node};
   // A 10x10 region comes 1 m nearer (3 m -> 2 m): depth difference 1/6 there, gray unchanged.
@@ -160,7 +160,7 @@ TEST_CASE("coarse_blobs: depth motion alone, and depth holes are not motion") {
 }
 
 TEST_CASE("coarse_blobs: the gate") {
-  Harness h(SACCADE_MOTION_PLUGIN);
+  Harness h;
   auto node = h.make(kId);
   Frames f{h, *node};
   cv::Mat lit = gray64();
@@ -178,7 +178,7 @@ TEST_CASE("coarse_blobs: the gate") {
 }
 
 TEST_CASE("coarse_blobs: reset clears the previous frames") {
-  Harness h(SACCADE_MOTION_PLUGIN);
+  Harness h;
   auto node = h.make(kId);
   Frames f{h, *node};
   cv::Mat lit = gray64();
@@ -190,7 +190,7 @@ TEST_CASE("coarse_blobs: reset clears the previous frames") {
 }
 
 TEST_CASE("coarse_blobs: full-resolution inputs are subsampled to 64x64") {
-  Harness h(SACCADE_MOTION_PLUGIN);
+  Harness h;
   for (const char* interpolation : {"area", "linear"}) {
     CAPTURE(std::string(interpolation));
     auto node = h.make(kId, {{"interpolation", interpolation}});
@@ -212,7 +212,7 @@ TEST_CASE("coarse_blobs: full-resolution inputs are subsampled to 64x64") {
 }
 
 TEST_CASE("coarse_blobs: sigma_min above sigma_max is refused with both names") {
-  Harness h(SACCADE_MOTION_PLUGIN);
+  Harness h;
   try {
     h.make(kId, {{"sigma_min", "5"}, {"sigma_max", "4"}});
     FAIL("expected an error");
@@ -223,7 +223,7 @@ TEST_CASE("coarse_blobs: sigma_min above sigma_max is refused with both names") 
 }
 
 TEST_CASE("coarse_blobs: time per call (informative, not asserted)") {
-  Harness h(SACCADE_MOTION_PLUGIN);
+  Harness h;
   for (const char* interpolation : {"area", "linear"}) {
     auto node = h.make(kId, {{"interpolation", interpolation}});
     for (const cv::Size size : {cv::Size(64, 64), cv::Size(640, 480)}) {

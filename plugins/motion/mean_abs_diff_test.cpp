@@ -1,7 +1,7 @@
 // Tests of saccade.motion.mean_abs_diff through the plugin ABI: a moving square against a numpy
 // box mean of |a - b| (mean_abs_diff_reference.py, run by /usr/bin/python3), the detection flag,
 // first-frame and reset behaviour.
-#include "test_support.hpp"
+#include <saccade/test/harness.hpp>
 
 #include <opencv2/imgproc.hpp>
 
@@ -60,7 +60,7 @@ double max_of(const cv::Mat& m) {
 }  // namespace
 
 TEST_CASE("mean_abs_diff: a moving square equals numpy's box mean of |a - b|") {
-  Harness h(SACCADE_MOTION_PLUGIN);
+  Harness h;
   struct Case {
     int type;
     int32_t format;
@@ -89,7 +89,7 @@ TEST_CASE("mean_abs_diff: a moving square equals numpy's box mean of |a - b|") {
 }
 
 TEST_CASE("mean_abs_diff: the threshold decides detection") {
-  Harness h(SACCADE_MOTION_PLUGIN);
+  Harness h;
   // A one-pixel change of 49 levels gives a box mean of exactly 1 around it.
   cv::Mat a(20, 20, CV_8UC1, cv::Scalar(100)), b = a.clone();
   b.at<uint8_t>(10, 10) = 149;
@@ -106,7 +106,7 @@ TEST_CASE("mean_abs_diff: the threshold decides detection") {
 }
 
 TEST_CASE("mean_abs_diff: first frame, reset and size changes give a zero map") {
-  Harness h(SACCADE_MOTION_PLUGIN);
+  Harness h;
   auto node = h.make(kId);
   const cv::Mat a = square_frame(10, 8), b = square_frame(20, 20);
   auto first = h.run(*node, h.image(b, SACCADE_PIXEL_GRAY8));
@@ -138,7 +138,7 @@ TEST_CASE("mean_abs_diff: first frame, reset and size changes give a zero map") 
 }
 
 TEST_CASE("mean_abs_diff: an even kernel is refused with the param's name") {
-  Harness h(SACCADE_MOTION_PLUGIN);
+  Harness h;
   try {
     h.make(kId, {{"kernel", "6"}});
     FAIL("expected an error");
@@ -148,7 +148,7 @@ TEST_CASE("mean_abs_diff: an even kernel is refused with the param's name") {
 }
 
 TEST_CASE("mean_abs_diff: time per call (informative, not asserted)") {
-  Harness h(SACCADE_MOTION_PLUGIN);
+  Harness h;
   auto node = h.make(kId);
   for (const cv::Size size : {cv::Size(64, 64), cv::Size(640, 480)}) {
     for (int type : {CV_8UC1, CV_32FC1}) {
