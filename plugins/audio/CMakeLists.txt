@@ -17,10 +17,10 @@ if(BUILD_TESTING)
   # The design code is compiled into the tests too, to compare it with scipy directly.
   add_executable(saccade_audio_tests ${CMAKE_SOURCE_DIR}/tests/doctest_main.cpp
     butterworth_design.cpp ${_audio_tests})
-  target_link_libraries(saccade_audio_tests PRIVATE saccade_core doctest::doctest opencv_core)
+  target_link_libraries(saccade_audio_tests PRIVATE saccade_test_harness)
   add_dependencies(saccade_audio_tests saccade_audio)
   target_compile_definitions(saccade_audio_tests PRIVATE
-    SACCADE_AUDIO_PLUGIN="$<TARGET_FILE:saccade_audio>"
-    SACCADE_AUDIO_TEST_DIR="${CMAKE_CURRENT_BINARY_DIR}/test-files")
+    SACCADE_TEST_PLUGIN="$<TARGET_FILE:saccade_audio>"
+    SACCADE_TEST_DIR="${CMAKE_CURRENT_BINARY_DIR}/test-files")
   add_test(NAME audio COMMAND saccade_audio_tests)
 endif()

@@ -2,7 +2,7 @@
 // node's output against scipy.signal.sosfilt (both run by /usr/bin/python3), block-wise
 // filtering against filtering at once, redesign on a rate change, and the Nyquist error.
 #include "butterworth_design.hpp"
-#include "test_support.hpp"
+#include <saccade/test/harness.hpp>
 
 #include <algorithm>
 #include <cmath>

@@ -1,7 +1,7 @@
 // Tests of saccade.audio.energy_gate: energies and dBFS of hand-computed buffers, the threshold,
 // re-chunking of input blocks of any size (with timestamps), several buffers in one call, and
 // the calibration report.
-#include "test_support.hpp"
+#include <saccade/test/harness.hpp>
 
 #include <cmath>
 #include <cstdlib>

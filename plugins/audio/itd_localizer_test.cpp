@@ -2,7 +2,7 @@
 // fractional number of samples (built in the frequency domain with cv::dft), the azimuth by the
 // far-field formula, the left/right sign, the bias column for hand-computed geometry, the gate,
 // silence, and bad inputs.
-#include "test_support.hpp"
+#include <saccade/test/harness.hpp>
 
 #include <opencv2/core.hpp>
 
