@@ -7,11 +7,11 @@ set_property(GLOBAL APPEND PROPERTY SACCADE_FIRST_PARTY_PLUGINS saccade_eval)
 if(BUILD_TESTING)
   add_executable(saccade_eval_tests ${CMAKE_SOURCE_DIR}/tests/doctest_main.cpp
     box_overlap_test.cpp)
-  target_link_libraries(saccade_eval_tests PRIVATE saccade_core doctest::doctest opencv_core
+  target_link_libraries(saccade_eval_tests PRIVATE saccade_test_harness
     nlohmann_json::nlohmann_json)
   add_dependencies(saccade_eval_tests saccade_eval)
   target_compile_definitions(saccade_eval_tests PRIVATE
     SACCADE_TEST_PLUGIN="$<TARGET_FILE:saccade_eval>"
-    SACCADE_EVAL_TEST_DIR="${CMAKE_CURRENT_BINARY_DIR}/test-files")
+    SACCADE_TEST_DIR="${CMAKE_CURRENT_BINARY_DIR}/test-files")
   add_test(NAME eval COMMAND saccade_eval_tests)
 endif()

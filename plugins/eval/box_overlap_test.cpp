@@ -1,7 +1,7 @@
 // Tests of saccade.eval.box_overlap through the plugin ABI: hand-computed overlaps, unions of
 // overlapping boxes, clipping, filters, the empty-frame conventions, the summary JSON, and
 // random integer boxes against the pixel counts of rasterized unions.
-#include "test_support.hpp"
+#include <saccade/test/harness.hpp>
 
 #include <nlohmann/json.hpp>
 
@@ -108,11 +108,7 @@ TEST_CASE("box_overlap: empty frames follow the documented conventions") {
 }
 
 TEST_CASE("box_overlap: summary JSON with micro and macro averages") {
-  namespace fs = std::filesystem;
-  const fs::path dir = fs::path(SACCADE_EVAL_TEST_DIR);
-  fs::create_directories(dir);
-  const fs::path file = dir / "summary.json";
-  fs::remove(file);
+  const fs::path file = scratch_dir("summary") / "summary.json";
   Harness h;
   auto node = h.make(kId, {{"summary", file.string()}});
   score(h, *node, {found(0, 0, 10, 10)}, {person(5, 5, 10, 10)});  // P = R = F = .25
