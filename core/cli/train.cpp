@@ -422,14 +422,14 @@ uint32_t entry_input(const saccade_node_descriptor_t& d, const std::string& who,
   for (size_t i = 0; i < inputs.size(); ++i)
     if (std::strcmp(inputs[i]->type, type) == 0) match.push_back(uint32_t(i));
   if (match.size() != 1)
-    throw Error(who + " (" + d.id + ") has " + std::to_string(match.size()) + " inputs of type " +
+    throw Error(who + " has " + std::to_string(match.size()) + " inputs of type " +
                 type + "; training needs exactly one to feed the samples into" +
                 (std::strcmp(type, SACCADE_TYPE_IMAGE) == 0
                      ? " (or a --config whose chain turns images into what the node takes)"
                      : ""));
   for (size_t i = 0; i < inputs.size(); ++i)
     if (i != match[0] && !(inputs[i]->flags & SACCADE_PORT_OPTIONAL))
-      throw Error(who + " (" + d.id + "): input '" + inputs[i]->name +
+      throw Error(who + ": input '" + inputs[i]->name +
                   "' is required too; training feeds one input only");
   return match[0];
 }
@@ -437,12 +437,13 @@ uint32_t entry_input(const saccade_node_descriptor_t& d, const std::string& who,
 // Stages from the first node after the source to the trainable node (last). Supported: a chain
 // where each node has at most one input connected without delay, fed by the previous node; the
 // first stage is fed by a source (whose output the samples replace) or has nothing connected.
-std::vector<Stage> chain_from_config(const host::GraphSpec& g, const std::string& target) {
+std::vector<Stage> chain_from_config(const host::GraphSpec& g, const std::string& config,
+                                     const std::string& target) {
   const host::NodeSpec* node = g.node(target);
   if (!node) {
     std::string names;
     for (const auto& n : g.nodes) names += (names.empty() ? "" : ", ") + n.name;
-    throw Error("--node " + target + ": " + g.file.string() +
+    throw Error("--node " + target + ": " + config +
                 " has no node of that name; its nodes: " + names);
   }
   std::vector<Stage> chain;  // trainable node first; reversed at the end
@@ -593,6 +594,13 @@ void run_train(const TrainOptions& o) {
   if (!o.config.empty() && !o.params.empty())
     throw Error("--param is for a node given by ID; with --config use --set NAME.PARAM=VALUE");
   {
+    std::error_code ec;
+    if (!o.features.empty() && !fs::is_regular_file(o.features, ec))
+      throw Error("--features " + o.features + ": no such file");
+    if (!o.images.empty() && !fs::is_directory(o.images, ec))
+      throw Error("--images " + o.images + ": no such directory");
+  }
+  {
     const fs::path parent = fs::path(o.model).parent_path();
     std::error_code ec;
     if (!parent.empty() && !fs::is_directory(parent, ec))
@@ -609,7 +617,7 @@ void run_train(const TrainOptions& o) {
   host::LoadedConfig loaded;
   if (!o.config.empty()) {
     loaded = load_graph(o.config, o.sets);
-    stages = chain_from_config(loaded.graph, o.node_name);
+    stages = chain_from_config(loaded.graph, o.config, o.node_name);
     base_dir = loaded.graph.base_dir;
   } else {
     const Resolved r = resolve_nodes(o.node);
@@ -713,7 +721,9 @@ void run_train(const TrainOptions& o) {
   // Where the samples enter.
   const char* data_type = o.images.empty() ? SACCADE_TYPE_VECTOR : SACCADE_TYPE_IMAGE;
   Stage& first = stages.front();
-  const std::string first_who = stages.size() == 1 ? who : "node '" + first.name + "'";
+  const std::string first_who =
+      stages.size() == 1 ? who
+                         : "node '" + first.name + "' (" + first.info->descriptor->id + ")";
   if (first.input == UINT32_MAX) first.input = entry_input(*first.info->descriptor, first_who, data_type);
   const auto first_inputs = ports_of(*first.info->descriptor, SACCADE_PORT_INPUT);
   const saccade_port_desc_t& entry = *first_inputs[first.input];
@@ -831,6 +841,7 @@ void run_train(const TrainOptions& o) {
   const size_t k_count = data.classes.size();
   std::vector<std::vector<uint64_t>> confusion(k_count, std::vector<uint64_t>(k_count + 1, 0));
   uint64_t correct = 0, unpredicted = 0;
+  std::vector<int> predictions;  // per measured sample
   {
     ProgressLine line(on_heldout ? "held-out" : "evaluation", o.quiet || measured.size() < 200);
     size_t done = 0;
@@ -846,6 +857,7 @@ void run_train(const TrainOptions& o) {
       }
       const int pred = predicted_class(r.outputs.empty() ? host::PacketRef() : r.outputs[0],
                                        data.classes, who, target_outputs[0]->name);
+      predictions.push_back(pred);
       if (pred == kNoPrediction) {
         ++confusion[s.label][k_count];
         ++unpredicted;
@@ -909,6 +921,16 @@ void run_train(const TrainOptions& o) {
     for (size_t k = 0; k < k_count; ++k) none[k] = confusion[k][k_count];
     j["unpredicted"] = none;
     j["model"] = o.model;
+    nlohmann::json results = nlohmann::json::array();
+    for (size_t n = 0; n < measured.size(); ++n) {
+      const Sample& x = data.samples[measured[n]];
+      results.push_back({{"sample", x.origin},
+                         {"true", data.classes[x.label]},
+                         {"predicted", predictions[n] == kNoPrediction
+                                           ? nlohmann::json(nullptr)
+                                           : nlohmann::json(data.classes[size_t(predictions[n])])}});
+    }
+    j["results"] = results;
     std::ofstream f(o.report);
     f << j.dump(2) << "\n";
     if (!f.flush()) throw Error("--report " + o.report + ": cannot write the file");
