@@ -97,3 +97,18 @@ TEST_CASE("range_image: an out-of-range max_range is refused naming the param an
   CHECK(contains(problem, "max_range"));
   CHECK(contains(problem, "0.01"));
 }
+
+TEST_CASE("range_image: time per call (informative, not asserted)") {
+  Harness h;
+  for (const char* format : {"gray32f", "gray8"}) {
+    auto node = h.make(kId, {{"format", format}});
+    for (const cv::Size size : {cv::Size(361, 211), cv::Size(721, 420)}) {
+      cv::Mat range(size, CV_32FC1);
+      cv::RNG(4).fill(range, cv::RNG::UNIFORM, 0.0, 14.0);
+      PacketRef in = h.image(range, SACCADE_PIXEL_GRAY32F);
+      const double us = cpu_us_per_call([&](int) { h.run(*node, in); });
+      MESSAGE("GRAY32F " << size.width << "x" << size.height << " -> " << std::string(format)
+                         << ": " << us << " us per call");
+    }
+  }
+}

@@ -91,3 +91,17 @@ TEST_CASE("reflectance_image: percentile of a random GRAY16 scan equals numpy.pe
     CHECK(count_differences(got, cv::Mat(expected, true).reshape(1, 211), 1e-6) == 0);
   }
 }
+
+TEST_CASE("reflectance_image: time per call (informative, not asserted)") {
+  Harness h;
+  for (const char* normalize : {"fixed", "percentile"}) {
+    auto node = h.make(kId, {{"normalize", normalize}});
+    for (const cv::Size size : {cv::Size(361, 211), cv::Size(721, 420)}) {
+      PacketRef in = h.image(random_mat(size.height, size.width, CV_32FC1, 4),
+                             SACCADE_PIXEL_GRAY32F);
+      const double us = cpu_us_per_call([&](int) { h.run(*node, in); });
+      MESSAGE("GRAY32F " << size.width << "x" << size.height << ", " << std::string(normalize)
+                         << ": " << us << " us per call");
+    }
+  }
+}

@@ -141,8 +141,8 @@ class CenterSurround : public Node {
                          center.cols, abs_);
       }
       const int octaves = centers_[k] - centers_.front();
-      pyramid::add_at_scale(s.on, octaves, total_on_, resized_);
-      if (!abs_) pyramid::add_at_scale(s.off, octaves, total_off_, resized_);
+      upsampler_.add(s.on, octaves, total_on_);
+      if (!abs_) upsampler_.add(s.off, octaves, total_off_);
     }
     const double mean = 1.0 / double(centers_.size() * radii_.size());
     cv::Mat on_dst = cv_view(on_out), off_dst = cv_view(off_out);
@@ -193,7 +193,8 @@ class CenterSurround : public Node {
   pyramid::Gaussian levels_;
   std::vector<Scale> per_scale_;
   std::vector<cv::Mat> sum_;            // box sums, one buffer per scale
-  cv::Mat total_on_, total_off_, resized_;  // reused between calls
+  pyramid::Upsampler upsampler_;
+  cv::Mat total_on_, total_off_;  // reused between calls
 };
 
 }  // namespace

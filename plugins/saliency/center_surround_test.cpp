@@ -218,3 +218,16 @@ TEST_CASE("center_surround: bad params and non-finite input are refused with a m
     CHECK(contains(e.what(), "finite"));
   }
 }
+
+TEST_CASE("center_surround: time per call (informative, not asserted)") {
+  Harness h;
+  for (const char* mode : {"on_off", "abs"}) {
+    auto node = h.make(kId, {{"mode", mode}});
+    for (const cv::Size size : {cv::Size(361, 211), cv::Size(721, 420)}) {
+      PacketRef in = h.image(smooth_scan(size.height, size.width, 2), SACCADE_PIXEL_GRAY32F);
+      const double us = cpu_us_per_call([&](int) { h.run(*node, in); });
+      MESSAGE("GRAY32F " << size.width << "x" << size.height << ", " << std::string(mode)
+                         << ": " << us << " us per call");
+    }
+  }
+}

@@ -57,14 +57,13 @@ TEST_CASE("gabor_orientation: equals the numpy/scipy reference (defaults, energy
   const cv::Mat scan = smooth_scan(211, 361, 5);
   struct Case {
     std::map<std::string, std::string> params;
-    std::string args;  // SCALES WAVELENGTH SIGMA ASPECT SIZE RESPONSE
+    std::string args;  // SCALES WAVELENGTH SIGMA ASPECT SIZE RESPONSE (aspect 1: circular)
     cv::Size size;
   };
   const std::vector<Case> cases = {
-      {{}, "2,3,4 6 2 0.75 11 even", {91, 53}},
-      {{{"response", "energy"}}, "2,3,4 6 2 0.75 11 energy", {91, 53}},
-      {{{"scales", "[1, 2]"}, {"wavelength", "4"}, {"sigma", "1.5"}, {"aspect", "1"},
-        {"kernel_size", "7"}},
+      {{}, "2,3,4 6 2.5 1 11 even", {91, 53}},
+      {{{"response", "energy"}}, "2,3,4 6 2.5 1 11 energy", {91, 53}},
+      {{{"scales", "[1, 2]"}, {"wavelength", "4"}, {"sigma", "1.5"}, {"kernel_size", "7"}},
        "1,2 4 1.5 1 7 even",
        {181, 106}},
   };
@@ -161,4 +160,17 @@ TEST_CASE("gabor_orientation: an even kernel_size or a bad scale list is refused
   Harness h;
   CHECK(contains(h.create_error(kId, {{"kernel_size", "10"}}), "'kernel_size' = 10 must be odd"));
   CHECK(contains(h.create_error(kId, {{"scales", "[2, 2]"}}), "lists 2 twice"));
+}
+
+TEST_CASE("gabor_orientation: time per call (informative, not asserted)") {
+  Harness h;
+  for (const char* response : {"even", "energy"}) {
+    auto node = h.make(kId, {{"response", response}});
+    for (const cv::Size size : {cv::Size(361, 211), cv::Size(721, 420)}) {
+      PacketRef in = h.image(smooth_scan(size.height, size.width, 2), SACCADE_PIXEL_GRAY32F);
+      const double us = cpu_us_per_call([&](int) { h.run(*node, in); });
+      MESSAGE("GRAY32F " << size.width << "x" << size.height << ", " << std::string(response)
+                         << ": " << us << " us per call");
+    }
+  }
 }

@@ -2,7 +2,7 @@
 // pyramid of Frintrop et al. §4 (scale i + 1 = cv::pyrDown of scale i: 5×5 binomial low-pass,
 // every second pixel, borders reflected without repeating the edge; size ((w + 1) / 2,
 // (h + 1) / 2)), the parsing of the scale lists, and the inter-scale addition at the finest
-// used scale by bilinear interpolation on the pyramid's grid.
+// used scale by bilinear interpolation on the pyramid's grid (Upsampler).
 #pragma once
 
 #include <saccade/opencv.hpp>
@@ -77,23 +77,45 @@ class Gaussian {
   cv::Mat owned0_;                            // scale 0 of a non-float input
 };
 
-// acc += map, where map is `octaves` scales coarser than acc, bilinearly interpolated to acc's
-// grid (inter-scale addition, §4.2: coarser scales interpolated to the finest, then added point
-// by point). cv::pyrDown keeps every second pixel, so pixel x of scale k + n lies on pixel
-// x · 2ⁿ of scale k: the interpolation samples map at (x / 2ⁿ, y / 2ⁿ), replicating its last
-// row and column. cv::resize would assume pixel-area centres ((x + 0.5) / 2ⁿ − 0.5) and shift a
-// scale-4 map by 1.5 px at scale 2; cv::warpAffine takes the exact grid (its 1/32 px
-// interpolation steps hold 1/2ⁿ exactly up to n = 5).
-inline void add_at_scale(const cv::Mat& map, int octaves, cv::Mat& acc, cv::Mat& scratch) {
-  if (octaves == 0) {
-    cv::add(acc, map, acc);
-    return;
+// Inter-scale addition (§4.2: coarser scales interpolated to the finest, then added point by
+// point): acc += map, where map is `octaves` scales coarser than acc, bilinearly interpolated
+// on the pyramid's grid. cv::pyrDown keeps every second pixel, so pixel x of scale k + n lies on
+// pixel x · 2ⁿ of scale k: map is sampled at (x / 2ⁿ, y / 2ⁿ), its last row and column
+// replicated. Written by hand: cv::resize assumes pixel-area centres ((x + 0.5) / 2ⁿ − 0.5,
+// which would shift a scale-4 map by 1.5 px at scale 2) and cv::warpAffine, which can take
+// this grid, costs about 30 µs per 91 × 53 map. Bilinear interpolation on a dyadic grid is n
+// steps of 2× (midpoints), each to the next scale's size; buffers are kept between calls.
+class Upsampler {
+ public:
+  void add(const cv::Mat& map, int octaves, cv::Mat& acc) {
+    const cv::Mat* src = &map;
+    for (int step = octaves; step >= 1; --step) {
+      cv::Mat& dst = step == 1 ? last_ : steps_[size_t(step % 2)];
+      double_size(*src, dst, Gaussian::size_at(acc.cols, acc.rows, step - 1));
+      src = &dst;
+    }
+    cv::add(acc, *src, acc);
   }
-  const double shrink = 1.0 / double(1 << octaves);
-  const cv::Matx23d to_map(shrink, 0, 0, 0, shrink, 0);
-  cv::warpAffine(map, scratch, to_map, acc.size(), cv::INTER_LINEAR | cv::WARP_INVERSE_MAP,
-                 cv::BORDER_REPLICATE);
-  cv::add(acc, scratch, acc);
-}
+
+ private:
+  // dst (size, each side 2n − 1 or 2n of src's n) = src at (x / 2, y / 2), edges replicated.
+  void double_size(const cv::Mat& src, cv::Mat& dst, cv::Size size) {
+    dst.create(size, CV_32FC1);
+    row_.create(1, src.cols, CV_32FC1);
+    const int last_x = src.cols - 1, last_y = src.rows - 1;
+    float* r = row_.ptr<float>();
+    for (int y = 0; y < size.height; ++y) {
+      const float* a = src.ptr<float>(std::min(y / 2, last_y));
+      const float* b = src.ptr<float>(std::min((y + 1) / 2, last_y));  // = a for even y
+      for (int x = 0; x <= last_x; ++x) r[x] = 0.5f * (a[x] + b[x]);
+      float* d = dst.ptr<float>(y);
+      for (int x = 0; x < size.width; ++x)
+        d[x] = 0.5f * (r[std::min(x / 2, last_x)] + r[std::min((x + 1) / 2, last_x)]);
+    }
+  }
+
+  std::array<cv::Mat, 2> steps_;
+  cv::Mat last_, row_;
+};
 
 }  // namespace saccade::saliency::pyramid
