@@ -556,8 +556,9 @@ SACCADE_EXPORT extern const saccade_entry_t saccade_entry;
 typedef struct saccade_ext_state {
   uint32_t struct_size;
 
-  /* Name of the node's PATH param that loads a model at create (e.g. "model"), so that tools
-   * can say how to use a saved model; NULL if the node has none. */
+  /* Name of the node's PATH param that loads a model at create (e.g. "model"; an empty value
+   * means no model), so that tools can say how to use a saved model; NULL if the node has
+   * none. */
   const char *model_param;
 
   /* Writes the node's current model (trained or loaded) to the file `path`, replacing it.
