@@ -27,9 +27,9 @@
 // about C — the units of the center-surround maps.
 // Filtering: with a circular envelope every kernel is a sum of separable ones (0°, 90°:
 // g(x)·g(y)c(y) and its transpose; 45°, 135°: cos(a(x ± y)) = c(x)c(y) ∓ s(x)s(y)), so each
-// scale costs five cv::sepFilter2D passes of 2 × 11 taps and one box sum for the mean instead
-// of four 121-tap cv::filter2D passes: about a fifth of the work, same result (correlation,
-// borders reflected without repeating the edge).
+// scale costs four cv::sepFilter2D passes of 2 × 11 taps (eight for energy) and one box sum
+// for the mean instead of four 121-tap cv::filter2D passes: about a fifth of the work, same
+// result (correlation, borders reflected without repeating the edge).
 //
 //   orientation:
 //     plugin: saccade.saliency.gabor_orientation
