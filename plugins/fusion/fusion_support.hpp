@@ -220,7 +220,9 @@ inline Maxima find_maxima(const cv::Mat& m, float threshold, cv::Mat& visited,
     for (int x = 0; x < cols; ++x) {
       const float v = row[x];
       if (!(v >= floor) || visited.at<uint8_t>(y, x)) continue;
-      if (has_higher_neighbour(x, y, v)) continue;  // cheap rejection of most pixels
+      // Cheap rejection of most pixels: a higher pixel to the left or right, then any.
+      if ((x > 0 && row[x - 1] > v) || (x + 1 < cols && row[x + 1] > v)) continue;
+      if (has_higher_neighbour(x, y, v)) continue;
       // Flood the plateau of value v through (x, y); it is a maximum if no pixel of it has a
       // higher neighbour.
       bool is_max = true;

@@ -176,3 +176,25 @@ s.astype(np.float32).tofile('fused.f32')
   REQUIRE(fused.size() == 23u * 31u);
   CHECK(max_difference(mat_of(out[0]), cv::Mat(23, 31, CV_32F, (void*)fused.data())) < 1e-5);
 }
+
+TEST_CASE("uniqueness and itti_normalize: four 91×53 maps, same result every call (cost printed)") {
+  // The size of scale 2 of a 361×211 scan: the four orientation maps fused into O.
+  Harness h;
+  std::vector<PacketRef> maps;
+  for (unsigned seed = 11; seed <= 14; ++seed) {
+    cv::Mat m = random_mat(53, 91, CV_32F, seed);
+    cv::GaussianBlur(m, m, cv::Size(0, 0), 2.0);
+    maps.push_back(h.map(m));
+  }
+  for (const std::string id : {kId, "saccade.fusion.itti_normalize"}) {
+    CAPTURE(id);
+    auto node = h.make(id);
+    const cv::Mat reference = mat_of(h.run(*node, maps)[0]);
+    bool same = true;
+    const double us = cpu_us_per_call([&](int) {
+      same = same && max_difference(mat_of(h.run(*node, maps)[0]), reference) == 0;
+    });
+    CHECK(same);
+    MESSAGE(id << ", four 91x53 maps: " << us << " us per call (thread CPU time)");
+  }
+}
