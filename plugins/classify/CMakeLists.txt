@@ -6,12 +6,15 @@ set_property(GLOBAL APPEND PROPERTY SACCADE_FIRST_PARTY_PLUGINS saccade_classify
 
 if(BUILD_TESTING)
   add_executable(saccade_classify_tests ${CMAKE_SOURCE_DIR}/tests/doctest_main.cpp
-    adaboost_model_test.cpp adaboost_test.cpp adaboost_model.cpp)
-  target_link_libraries(saccade_classify_tests PRIVATE saccade_test_harness)
-  add_dependencies(saccade_classify_tests saccade_classify)
+    adaboost_model_test.cpp adaboost_test.cpp haar_adaboost_test.cpp adaboost_model.cpp)
+  target_link_libraries(saccade_classify_tests PRIVATE saccade_test_harness opencv_core
+    opencv_imgproc)
+  # haar_adaboost_test.cpp runs the classifier on saccade_features' Haar features.
+  add_dependencies(saccade_classify_tests saccade_classify saccade_features)
   target_compile_definitions(saccade_classify_tests PRIVATE
     SACCADE_TEST_PLUGIN="$<TARGET_FILE:saccade_classify>"
     SACCADE_TEST_DIR="${CMAKE_CURRENT_BINARY_DIR}/test_scratch"
+    SACCADE_FEATURES_PLUGIN="$<TARGET_FILE:saccade_features>"
     SACCADE_CLASSIFY_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
   add_test(NAME classify COMMAND saccade_classify_tests)
 endif()
