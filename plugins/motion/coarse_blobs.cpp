@@ -1,6 +1,7 @@
 // saccade.motion.coarse_blobs — coarse 3D motion of Ratajczak et al. 2016 §III.D.4: gray and
 // depth frames (the reference images) subsampled to size × size, the absolute differences of
-// consecutive frames of each, their mean, binarized at `fraction` of its maximum; connected
+// consecutive frames of each, their mean, averaged over kernel × kernel pixels (the paper's
+// Eq. 2, "applied on the subsampled reference images"), binarized at `fraction` of its maximum; connected
 // blobs of at least `min_area` pixels; each blob's centroid becomes a vertical Gaussian band
 // (exp(−(x − cx)²/(2σ²)) over the whole height) whose width depends on the mean depth of the
 // 3 × 3 neighbourhood of the centroid — nearer is wider. Only computed when fine motion was
@@ -18,6 +19,9 @@
 //   depth_range    float m > 0 (default 6.0)
 //                  The two differences are made comparable as fractions of their full scale:
 //                  |Δgray| / gray_range and |Δdepth| / depth_range, both in [0, 1].
+//   kernel         int px in [1, 63], odd: side of Eq. 2's box mean over the mean difference
+//                  (default 7, the paper's N = 7; 1 = no mean). At 64 × 64 the difference of a
+//                  walking person is a pair of thin edges; the mean joins them into one blob.
 //   fraction       float in [0, 1]: pixels of the mean difference above fraction × its
 //                  maximum form the blobs (default 0.6, the paper's 60 %)
 //   min_area       int px ≥ 1: smaller blobs are dropped (default 40, the paper's 40 pixels)
@@ -110,6 +114,11 @@ class CoarseBlobs : public Node {
                    .range(1e-3, 100.0)
                    .unit("m")
                    .doc("Full scale of depth; |depth difference| in m is divided by it."))
+        .param(Param::Int("kernel", 7)
+                   .range(1, 63)
+                   .unit("px")
+                   .doc("Odd side of the box mean over the mean difference (paper's Eq. 2: "
+                        "N = 7; 1 = none)."))
         .param(Param::Float("fraction", 0.6)
                    .range(0.0, 1.0)
                    .step(0.05)
@@ -139,12 +148,16 @@ class CoarseBlobs : public Node {
       : size_(static_cast<int>(p.get_int("size"))),
         gray_range_(static_cast<float>(p.get_float("gray_range"))),
         depth_range_(static_cast<float>(p.get_float("depth_range"))),
+        kernel_(static_cast<int>(p.get_int("kernel"))),
         fraction_(static_cast<float>(p.get_float("fraction"))),
         min_area_(static_cast<int>(p.get_int("min_area"))),
         sigma_at_1m_(static_cast<float>(p.get_float("sigma_at_1m"))),
         sigma_min_(static_cast<float>(p.get_float("sigma_min"))),
         sigma_max_(static_cast<float>(p.get_float("sigma_max"))),
         area_(p.get_enum_label("interpolation") == "area") {
+    if (kernel_ % 2 == 0)
+      throw std::invalid_argument("param 'kernel' = " + std::to_string(kernel_) +
+                                  " must be odd (1, 3, 5, ... 63)");
     if (sigma_min_ > sigma_max_)
       throw std::invalid_argument("param 'sigma_min' = " + std::to_string(sigma_min_) +
                                   " is larger than 'sigma_max' = " + std::to_string(sigma_max_));
@@ -275,8 +288,14 @@ class CoarseBlobs : public Node {
         const float dg = std::abs(g[x] - pg[x]) / gray_range_;
         const float dd = d[x] > 0 && pd[x] > 0 ? std::abs(d[x] - pd[x]) / depth_range_ : 0.0f;
         m[x] = 0.5f * (dg + dd);
-        if (m[x] > peak) peak = m[x];  // NaN compares false
       }
+    }
+    // Border cells average the mirrored neighbourhood, as in saccade.motion.mean_abs_diff.
+    if (kernel_ > 1) cv::boxFilter(mean_, mean_, CV_32F, cv::Size(kernel_, kernel_));
+    for (int y = 0; y < size_; ++y) {
+      const float* m = mean_.ptr<float>(y);
+      for (int x = 0; x < size_; ++x)
+        if (m[x] > peak) peak = m[x];  // NaN compares false
     }
     dst.setTo(0);
     if (!(peak > 0) || !std::isfinite(peak)) return 0;
@@ -326,7 +345,9 @@ class CoarseBlobs : public Node {
   }
 
   int size_;
-  float gray_range_, depth_range_, fraction_;
+  float gray_range_, depth_range_;
+  int kernel_;
+  float fraction_;
   int min_area_;
   float sigma_at_1m_, sigma_min_, sigma_max_;
   bool area_;

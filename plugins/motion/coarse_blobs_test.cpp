@@ -1,6 +1,8 @@
 // Tests of saccade.motion.coarse_blobs through the plugin ABI, on hand-computed cases: the band
 // of a moving block at its centroid column with sigma = sigma_at_1m / depth, blobs below
-// min_area dropped, nearer blobs wider, depth-only motion, the gate, first frame and reset.
+// min_area dropped, nearer blobs wider, depth-only motion, the gate, first frame and reset
+// (with `kernel: 1`, so that the differences are the hand-computed ones), and Eq. 2's 7 x 7
+// mean joining the two thin edges of a block moved by one pixel into one blob.
 #include <saccade/test/harness.hpp>
 
 #include <opencv2/imgproc.hpp>
@@ -11,6 +13,8 @@ using namespace saccade::test;
 
 namespace {
 const char* kId = "saccade.motion.coarse_blobs";
+// The hand-computed cases below: the mean difference without Eq. 2's box mean.
+const std::map<std::string, std::string> kNoMean = {{"kernel", "1"}};
 
 cv::Mat gray64() { return cv::Mat(64, 64, CV_8UC1, cv::Scalar(0)); }
 cv::Mat depth64(float metres) { return cv::Mat(64, 64, CV_32FC1, cv::Scalar(metres)); }
@@ -62,7 +66,7 @@ int half_width(const cv::Mat& map) {
 
 TEST_CASE("coarse_blobs: a moving block gives a band at its centroid, sigma from its depth") {
   Harness h;
-  auto node = h.make(kId);
+  auto node = h.make(kId, kNoMean);
   Frames f{h, *node};
   // Frame 2 lights an 8x8 block at x 20..27, y 10..17: gray difference 255/255 = 1, depth
   // unchanged, mean 0.5 in the block and 0 elsewhere -> one 64-px blob, centroid x = 23.5.
@@ -86,7 +90,7 @@ TEST_CASE("coarse_blobs: a moving block gives a band at its centroid, sigma from
 
 TEST_CASE("coarse_blobs: blobs below min_area are dropped") {
   Harness h;
-  auto node = h.make(kId);
+  auto node = h.make(kId, kNoMean);
   Frames f{h, *node};
   cv::Mat small = gray64();
   small(cv::Rect(40, 40, 6, 6)).setTo(255);  // 36 px < 40
@@ -103,7 +107,7 @@ TEST_CASE("coarse_blobs: blobs below min_area are dropped") {
   check_rows(mat_of(outs[0]), band(11.5, 3.25));
   CHECK(outs[1].vector()->data[1] == 1.0f);
   // min_area 36 keeps both: two bands summed, then divided by the maximum.
-  auto lenient = h.make(kId, {{"min_area", "36"}});
+  auto lenient = h.make(kId, {{"min_area", "36"}, {"kernel", "1"}});
   Frames g{h, *lenient};
   g.run(gray64(), depth64(2.0f));
   outs = g.run(both, depth64(2.0f));
@@ -117,7 +121,7 @@ TEST_CASE("coarse_blobs: blobs below min_area are dropped") {
 
 TEST_CASE("coarse_blobs: a nearer blob gives a wider band") {
   Harness h;
-  auto node = h.make(kId);
+  auto node = h.make(kId, kNoMean);
   Frames f{h, *node};
   cv::Mat lit = gray64();
   lit(cv::Rect(28, 20, 8, 8)).setTo(255);
@@ -145,7 +149,7 @@ TEST_CASE("coarse_blobs: a nearer blob gives a wider band") {
 
 TEST_CASE("coarse_blobs: depth motion alone, and depth holes are not motion") {
   Harness h;
-  auto node = h.make(kId);
+  auto node = h.make(kId, kNoMean);
   Frames f{h, *node};
   // A 10x10 region comes 1 m nearer (3 m -> 2 m): depth difference 1/6 there, gray unchanged.
   cv::Mat nearer = depth64(3.0f);
@@ -161,7 +165,7 @@ TEST_CASE("coarse_blobs: depth motion alone, and depth holes are not motion") {
 
 TEST_CASE("coarse_blobs: the gate") {
   Harness h;
-  auto node = h.make(kId);
+  auto node = h.make(kId, kNoMean);
   Frames f{h, *node};
   cv::Mat lit = gray64();
   lit(cv::Rect(20, 10, 8, 8)).setTo(255);
@@ -179,7 +183,7 @@ TEST_CASE("coarse_blobs: the gate") {
 
 TEST_CASE("coarse_blobs: reset clears the previous frames") {
   Harness h;
-  auto node = h.make(kId);
+  auto node = h.make(kId, kNoMean);
   Frames f{h, *node};
   cv::Mat lit = gray64();
   lit(cv::Rect(20, 10, 8, 8)).setTo(255);
@@ -193,7 +197,7 @@ TEST_CASE("coarse_blobs: full-resolution inputs are subsampled to 64x64") {
   Harness h;
   for (const char* interpolation : {"area", "linear"}) {
     CAPTURE(std::string(interpolation));
-    auto node = h.make(kId, {{"interpolation", interpolation}});
+    auto node = h.make(kId, {{"interpolation", interpolation}, {"kernel", "1"}});
     Frames f{h, *node};
     // A block 80 px wide at x 300..379 of 640 covers map columns 30..37: centroid 33.5.
     // Depth 2000 mm with holes (0) sprinkled: area means leave them out.
@@ -208,6 +212,42 @@ TEST_CASE("coarse_blobs: full-resolution inputs are subsampled to 64x64") {
     cv::minMaxLoc(map.row(0), nullptr, nullptr, nullptr, &peak);
     CHECK(std::abs(peak.x - 33.5) <= 1.0);
     if (std::string(interpolation) == "area") check_rows(map, band(33.5, 3.25));
+  }
+}
+
+TEST_CASE("coarse_blobs: Eq. 2's box mean joins the two edges of a block moved by one pixel") {
+  // A 4 x 30 block at x 20..23, y 17..46 moves right by one pixel: the difference is two
+  // 30-px columns, x = 20 and x = 24, each below the 40-px minimum. A 7 x 7 window holds both
+  // only for centres x = 21..23 (the maximum, 14 line pixels); 60 % of it needs 9 line pixels,
+  // i.e. both columns over at least 5 rows: centres y = 18..45. One blob of 3 x 28 = 84 px,
+  // symmetric about x = 22, its band there.
+  cv::Mat before = gray64(), after = gray64();
+  before(cv::Rect(20, 17, 4, 30)).setTo(255);
+  after(cv::Rect(21, 17, 4, 30)).setTo(255);
+  Harness h;
+  auto plain = h.make(kId, kNoMean);
+  Frames p{h, *plain};
+  p.run(before, depth64(2.0f));
+  auto outs = p.run(after, depth64(2.0f));
+  CHECK(outs[1].vector()->data[0] == 0.0f);  // two 30-px blobs, both dropped
+  CHECK(cv::countNonZero(mat_of(outs[0])) == 0);
+
+  auto averaged = h.make(kId);  // kernel 7, the default
+  Frames a{h, *averaged};
+  a.run(before, depth64(2.0f));
+  outs = a.run(after, depth64(2.0f));
+  CHECK(outs[1].vector()->data[0] == 1.0f);
+  CHECK(outs[1].vector()->data[1] == 1.0f);
+  check_rows(mat_of(outs[0]), band(22.0, 3.25));
+}
+
+TEST_CASE("coarse_blobs: an even kernel is refused with its value") {
+  Harness h;
+  try {
+    h.make(kId, {{"kernel", "4"}});
+    FAIL("expected an error");
+  } catch (const saccade::host::NodeError& e) {
+    CHECK(std::string(e.what()).find("param 'kernel' = 4 must be odd") != std::string::npos);
   }
 }
 

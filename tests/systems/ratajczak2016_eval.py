@@ -265,6 +265,10 @@ def main():
     parser.add_argument("--quick", action="store_true",
                         help="one seed per scene (the ctest subset) instead of two")
     parser.add_argument("--jobs", type=int, default=2, help="runs in parallel (default 2)")
+    parser.add_argument("--set", action="append", default=[], metavar="NODE.PARAM=VALUE",
+                        help="an override applied to the system config before every row's own "
+                        "(repeatable), to evaluate a variant of the config")
+    parser.add_argument("--scenes", help="comma-separated subset of the scenes (default: all)")
     parser.add_argument("--work", help="keep the runs' files in this folder "
                         "(default: a temporary folder, removed at the end)")
     args = parser.parse_args()
@@ -273,6 +277,18 @@ def main():
     if not os.access(saccade, os.X_OK):
         fail(f"'{args.saccade}' is not an executable saccade CLI")
     system = yaml.safe_load(SYSTEM_CONFIG.read_text())
+    for text in args.set:
+        node, param, value = parse_override(text)
+        if node not in system["nodes"]:
+            fail(f"--set '{text}': no node '{node}' in {SYSTEM_CONFIG}")
+        system["nodes"][node].setdefault("params", {})[param] = value
+    if args.scenes:
+        chosen = args.scenes.split(",")
+        unknown = [s for s in chosen if s not in dict(SCENES)]
+        if unknown:
+            fail(f"--scenes: unknown scene(s) {', '.join(unknown)}; the scenes are "
+                 f"{', '.join(s for s, _ in SCENES)}")
+        SCENES[:] = [(s, sound) for s, sound in SCENES if s in chosen]
 
     work = pathlib.Path(args.work).resolve() if args.work else pathlib.Path(
         tempfile.mkdtemp(prefix="ratajczak2016_eval_"))
@@ -288,7 +304,8 @@ def main():
 def evaluate(saccade, system, work, args):
     # 1. Each row's overrides are valid on the system config itself.
     for variant, overrides in VARIANTS.items():
-        command = [saccade, "check", SYSTEM_CONFIG] + sum((["--set", o] for o in overrides), [])
+        command = [saccade, "check", SYSTEM_CONFIG] + sum((["--set", o] for o in
+                                                            args.set + overrides), [])
         result = subprocess.run(command, capture_output=True, text=True, cwd=ROOT)
         if result.returncode != 0:
             fail(f"variant '{variant}': saccade check rejects its overrides:\n{result.stderr}")
@@ -320,20 +337,30 @@ def evaluate(saccade, system, work, args):
         out = work / "cross_check"
         seed = scene_seed(CROSS_CHECK_SCENE)
         sets = [f"{camera}.scene={SCENE_DIR / CROSS_CHECK_SCENE}.yaml", f"{camera}.seed={seed}",
-                f"{camera}.end={CROSS_CHECK_SECONDS}"] + VARIANTS[CROSS_CHECK_VARIANT]
+                f"{camera}.end={CROSS_CHECK_SECONDS}"] + args.set + VARIANTS[CROSS_CHECK_VARIANT]
         run([saccade, "run", SYSTEM_CONFIG, "--quiet", "--out", out] +
             sum((["--set", s] for s in sets), []), work / "cross_check.log")
         return out
 
     outputs = {}
     with concurrent.futures.ThreadPoolExecutor(max_workers=max(1, args.jobs)) as pool:
-        check_future = pool.submit(cross_check)
+        cross_checked = CROSS_CHECK_SCENE in dict(SCENES)
+        check_future = pool.submit(cross_check) if cross_checked else None
         for job, out in pool.map(run_one, jobs):
             outputs[job] = out
             print(f"  ran {job[0]} seed {job[1]}", flush=True)
-        check_out = check_future.result()
+        check_out = check_future.result() if check_future else None
 
     # 2. The cross-check: boxes of the system config = boxes of the generated graph's row.
+    if check_out:
+        cross_check_boxes(check_out, outputs)
+    else:
+        print(f"cross-check skipped: its scene {CROSS_CHECK_SCENE} is not among --scenes")
+    report = score(outputs, args, seeds_of)
+    return report
+
+
+def cross_check_boxes(check_out, outputs):
     system_boxes = read_jsonl(check_out / "ratajczak2016.jsonl", "objects")
     graph_boxes = read_jsonl(
         outputs[(CROSS_CHECK_SCENE, scene_seed(CROSS_CHECK_SCENE))] /
@@ -347,6 +374,8 @@ def evaluate(saccade, system, work, args):
     print(f"cross-check: {len(system_boxes)} frames of configs/ratajczak2016.yaml with the "
           f"'{CROSS_CHECK_VARIANT}' overrides give the evaluation graph's boxes")
 
+
+def score(outputs, args, seeds_of):
     # 3. Per-frame scores and detections.
     frames = {}      # (variant, decision, scene) -> list of score vectors
     detections = {}  # scene -> counts of fine motion / sound / present vs truth presence
