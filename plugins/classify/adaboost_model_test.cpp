@@ -153,7 +153,7 @@ TEST_CASE("adaboost model: two rounds computed by hand") {
   CHECK(d.label == 1);
   CHECK(d.scores[1] == doctest::Approx(m4));
   CHECK(d.scores[0] == doctest::Approx(-m4));
-  // x = 3 is classified as yes by both stumps... no: 3 > 2.5, round 1 says no; 3 < 4.5 yes.
+  // x = 3: round 1 (3 > 2.5) says no, round 2 (3 < 4.5) yes, with the larger alpha.
   CHECK(m.decide({3.0f}).label == 1);
   CHECK(m.decide({5.0f}).label == 0);
   CHECK(m.decide({1.0f}).scores[1] == doctest::Approx(1.0));
