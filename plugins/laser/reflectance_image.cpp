@@ -129,20 +129,23 @@ class ReflectanceImage : public Node {
   // numpy.percentile(readings, q) (linear interpolation) of the readings (> 0, finite); 0 if
   // there are none. Two partial selections over a reused buffer: O(n), no sort.
   double scan_percentile(const cv::Mat& values) {
-    readings_.clear();
-    readings_.reserve(values.total());
+    if (readings_.size() < values.total()) readings_.resize(values.total());
+    size_t n = 0;
     for (int y = 0; y < values.rows; ++y) {
       const float* v = values.ptr<float>(y);
-      for (int x = 0; x < values.cols; ++x)
-        if (v[x] > 0.0f && v[x] < INFINITY) readings_.push_back(v[x]);
+      for (int x = 0; x < values.cols; ++x) {
+        readings_[n] = v[x];
+        n += v[x] > 0.0f && v[x] < INFINITY;  // branch-free compaction
+      }
     }
-    if (readings_.empty()) return 0.0;
-    const double index = percentile_ / 100.0 * double(readings_.size() - 1);
+    if (n == 0) return 0.0;
+    const auto begin = readings_.begin(), end = begin + long(n);
+    const double index = percentile_ / 100.0 * double(n - 1);
     const size_t low = static_cast<size_t>(std::floor(index));
-    std::nth_element(readings_.begin(), readings_.begin() + long(low), readings_.end());
+    std::nth_element(begin, begin + long(low), end);
     const double a = readings_[low];
-    if (low + 1 >= readings_.size()) return a;
-    const double b = *std::min_element(readings_.begin() + long(low) + 1, readings_.end());
+    if (low + 1 >= n) return a;
+    const double b = *std::min_element(begin + long(low) + 1, end);
     return a + (index - double(low)) * (b - a);
   }
 

@@ -54,7 +54,7 @@ cv::Mat smooth_scan(int rows, int cols, unsigned seed) {
   return total;
 }
 
-// Local maxima of `m` (≥ its 8 neighbours, > its 4-neighbour mean) above `floor`.
+// Local maxima of `m` (≥ its 8 neighbours) above `floor`, away from the border.
 std::vector<cv::Point> peaks(const cv::Mat& m, float floor) {
   std::vector<cv::Point> found;
   for (int y = 1; y + 1 < m.rows; ++y)
