@@ -4,8 +4,8 @@
 // difference d_on = max(c − s, 0) and the off-center-on-surround difference d_off =
 // max(s − c, 0), kept apart (Eqs. 2 and 3), where c is a pixel of that scale and s the mean of
 // the (2r + 1)² box around it on the same scale. The maps of each kind are added across scales
-// at the finest center scale (coarser ones bilinearly interpolated to it, §4.2) and divided by
-// their number (the paper's "/6" for 3 centers × 2 radii).
+// at the finest center scale (coarser ones bilinearly interpolated to it on the pyramid's grid,
+// §4.2; pyramid.hpp) and divided by their number (the paper's "/6" for 3 centers × 2 radii).
 //
 // Ports: in `image` (GRAY8, GRAY16 or GRAY32F; taken as GRAY8 / 255, GRAY16 / 65535, GRAY32F
 //        as is, which must be finite) → out `on_off` and `off_on` (GRAY32F, the size of scale
@@ -22,7 +22,7 @@
 // (a box sum by cv::boxFilter with zero border, divided by the number of pixels inside), so no
 // mirrored pixels count twice on the small coarse scales (23 × 14 at scale 4 of a 361 × 211
 // scan, next to a 15 × 15 box). The box includes the center pixel; leaving it out would only
-// scale each radius's maps by n / (n − 1), n = (2r + 1)².
+// scale each difference by n / (n − 1), n the box's pixel count ((2r + 1)² inside the image).
 //
 //   intensity:
 //     plugin: saccade.saliency.center_surround
