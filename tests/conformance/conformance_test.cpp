@@ -71,6 +71,8 @@ TEST_CASE("the known-good plugin passes every check") {
     INFO(x.check << ": " << conf::outcome_name(x.outcome) << ": " << x.message);
     if (x.check == "dataflow.steady_state_allocation" && x.outcome == conf::Outcome::skipped)
       CHECK(contains(x.message, "not counted"));  // sanitizer builds cannot count heap calls
+    else if (x.check == "extensions.state_train")  // no model: nothing to save or train
+      CHECK((x.outcome == conf::Outcome::skipped && contains(x.message, "neither")));
     else
       CHECK(x.outcome == conf::Outcome::passed);
   }
@@ -91,6 +93,8 @@ TEST_CASE("the known-good source passes every check, skipping those about inputs
       CHECK(contains(x.message, "no inputs"));
     } else if (x.check == "dataflow.steady_state_allocation" && x.outcome == conf::Outcome::skipped) {
       CHECK(contains(x.message, "not counted"));
+    } else if (x.check == "extensions.state_train") {
+      CHECK((x.outcome == conf::Outcome::skipped && contains(x.message, "neither")));
     } else {
       CHECK(x.outcome == conf::Outcome::passed);
     }

@@ -18,3 +18,8 @@ if(TARGET saccade)
                    $<TARGET_FILE:saccade> ${_train_plugin_dir})
   set_tests_properties(cli_train PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
 endif()
+
+# The validator on the trainable node: extensions.state_train trains, saves and reloads it.
+if(TARGET saccade)
+  add_test(NAME validate.test_train COMMAND saccade validate $<TARGET_FILE:test_train>)
+endif()

@@ -83,6 +83,7 @@ const std::vector<CheckDef>& check_defs();
 // (checks_node.cpp).
 void add_library_checks(std::vector<CheckDef>& defs);
 void add_node_checks(std::vector<CheckDef>& defs);
+void add_extension_checks(std::vector<CheckDef>& defs);  // checks_extensions.cpp
 
 // Thrown by helpers when a plugin call misbehaves in a way that decides the check.
 struct CheckFailure : std::runtime_error {

@@ -144,6 +144,7 @@ const std::vector<CheckDef>& check_defs() {
     std::vector<CheckDef> d;
     add_library_checks(d);
     add_node_checks(d);
+    add_extension_checks(d);
     return d;
   }();
   return defs;
