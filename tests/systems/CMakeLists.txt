@@ -33,3 +33,28 @@ if(TARGET saccade AND TARGET saccade_drivers AND TARGET saccade_io AND TARGET sa
                    $<TARGET_FILE:saccade> ${CMAKE_CURRENT_BINARY_DIR}/sound_localization.md)
   set_tests_properties(systems.sound_localization_eval PROPERTIES TIMEOUT 300 LABELS systems)
 endif()
+
+# System 3 (BILAS, Frintrop et al. 2005): the pop-out cases of Fig. 5 and §4.2 through
+# `saccade run` on generated images: one white square among five black ones pops out with the
+# on-off and off-on maps apart but not with |c - s|; two equal peaks keep 1/sqrt(2) under w()
+# and vanish under Itti's N().
+if(TARGET saccade AND TARGET saccade_io AND TARGET saccade_saliency AND TARGET saccade_fusion
+   AND TARGET saccade_attention)
+  add_test(NAME systems.frintrop_popout
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/frintrop_popout_test.py
+                   $<TARGET_FILE:saccade> ${CMAKE_CURRENT_BINARY_DIR}/frintrop_popout)
+  set_tests_properties(systems.frintrop_popout PROPERTIES TIMEOUT 300 LABELS systems)
+endif()
+
+# System 3, configs/frintrop_bilas.yaml end to end: two simulated scans (images and 5 foci per
+# scan), and a PCD recording of the first scan (configs/examples/sim_record_sick3d.yaml) read
+# back by the file backend giving the same foci.
+if(TARGET saccade AND TARGET saccade_drivers AND TARGET saccade_laser AND TARGET saccade_io
+   AND TARGET saccade_io_pcl)
+  add_test(NAME systems.frintrop_bilas_run
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/frintrop_bilas_run_test.py
+                   $<TARGET_FILE:saccade> ${CMAKE_SOURCE_DIR}/configs/frintrop_bilas.yaml
+                   ${CMAKE_SOURCE_DIR}/configs/examples/sim_record_sick3d.yaml
+                   ${CMAKE_CURRENT_BINARY_DIR}/frintrop_bilas_run)
+  set_tests_properties(systems.frintrop_bilas_run PROPERTIES TIMEOUT 300 LABELS systems)
+endif()
