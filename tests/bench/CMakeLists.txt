@@ -60,3 +60,27 @@ add_custom_target(bench_ratajczak2016
 add_test(NAME bench.ratajczak2016.smoke
          COMMAND ${SACCADE_RATAJCZAK2016_BENCH} --smoke)
 set_tests_properties(bench.ratajczak2016.smoke PROPERTIES TIMEOUT 600)
+
+# System 3 (BILAS, Frintrop et al. 2005) benchmark: saccade.bench.scan_replay holds rendered
+# laser scans in memory; frintrop_bilas_bench.py renders the office and corridor once at
+# 361x211 and 721x420, runs `saccade bench` on configs/frintrop_bilas.yaml with the scanner
+# replaced by the replay source, to the first focus and to 5 foci, with w() and with Itti's N().
+saccade_add_plugin(NAME saccade_bench_laser
+                   SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/frintrop_bench_nodes.cpp
+                   OUTPUT_DIRECTORY ${SACCADE_BENCH_PLUGIN_DIR})
+target_link_libraries(saccade_bench_laser PRIVATE opencv_core opencv_imgcodecs)
+add_test(NAME validate.saccade_bench_laser
+         COMMAND saccade validate $<TARGET_FILE:saccade_bench_laser>)
+set(SACCADE_FRINTROP_BILAS_BENCH
+    /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/frintrop_bilas_bench.py
+    --saccade $<TARGET_FILE:saccade> --bench-plugins ${SACCADE_BENCH_PLUGIN_DIR}
+    --config ${CMAKE_SOURCE_DIR}/configs/frintrop_bilas.yaml
+    --scene ${CMAKE_SOURCE_DIR}/configs/scenes/office_corridor.yaml)
+add_custom_target(bench_frintrop_bilas
+  COMMAND ${SACCADE_FRINTROP_BILAS_BENCH}
+  DEPENDS saccade saccade_bench_laser
+  USES_TERMINAL
+  COMMENT "System 3 (BILAS) at 361x211 and 721x420 on one thread, scans replayed from memory")
+add_test(NAME bench.frintrop_bilas.smoke
+         COMMAND ${SACCADE_FRINTROP_BILAS_BENCH} --smoke)
+set_tests_properties(bench.frintrop_bilas.smoke PROPERTIES TIMEOUT 600)
