@@ -42,6 +42,21 @@ double travel_yaw(const Waypoint& a, const Waypoint& b) {
 
 // Facing direction while at or after waypoint i (not moving): its own yaw, else the direction of
 // the last segment travelled, else +x.
+// Leg swing while walking between waypoints i and i + 1 at fraction f: a stride (two steps)
+// of 0.8 body heights, a swing of 25° at 1.2 m/s and above, less when slower (a stroll swings
+// less), so the legs and arms move as a real walker's do rather than gliding with the body.
+double gait_swing(const std::vector<Waypoint>& path, size_t i, double f, double height) {
+  double walked = 0.0;
+  for (size_t j = 1; j <= i; ++j) walked += (path[j].position - path[j - 1].position).norm();
+  const double segment = (path[i + 1].position - path[i].position).norm();
+  walked += f * segment;
+  const double duration = path[i + 1].t - path[i].t;
+  const double speed = duration > 0 ? segment / duration : 0.0;
+  const double amplitude = 25.0 * M_PI / 180.0 * std::min(1.0, speed / 1.2);
+  const double stride = 0.8 * height;
+  return amplitude * std::sin(2.0 * M_PI * walked / stride);
+}
+
 double resting_yaw(const std::vector<Waypoint>& path, size_t i) {
   if (path[i].yaw) return *path[i].yaw;
   for (size_t j = i; j > 0; --j)
@@ -131,6 +146,7 @@ PersonState person_at(const Scene& scene, const Person& person, double t) {
     s.position = Vec3(xy.x(), xy.y(), 0.0);
     if (f > 0.0 && moves(a, b)) {
       s.body_yaw = travel_yaw(a, b);
+      s.gait_swing = gait_swing(path, i, f, person.height);
     } else if (f > 0.0 && a.yaw && b.yaw) {
       s.body_yaw = lerp_angle(*a.yaw, *b.yaw, f);  // turning on the spot
     } else {

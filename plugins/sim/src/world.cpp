@@ -410,17 +410,28 @@ void add_person(World& world, const Person& person, int index, const PersonState
   const double torso_h = shoulder_z - hip_z;
   add(Primitive::Shape::cylinder, body_pose * pose(Vec3(0, 0, hip_z + 0.5 * torso_h)),
       Vec3(0.5 * person.body_depth, half_w - 2 * arm_r, 0.5 * torso_h + 0.02), &person.shirt, body);
-  // Arms (shirt), hanging at the sides.
+  // A limb hanging from `pivot` (body frame), swung forward (+x) by `swing` rad about the
+  // body's y axis.
+  auto add_limb = [&](const Vec3& pivot, double length, double radius, double swing,
+                      const Material* material) {
+    const Vec3 down(std::sin(swing), 0.0, -std::cos(swing));
+    add(Primitive::Shape::cylinder,
+        body_pose * pose(pivot + 0.5 * length * down,
+                         Eigen::AngleAxisd(-swing, Vec3::UnitY()).toRotationMatrix()),
+        Vec3(radius, radius, 0.5 * length), material, body);
+  };
+  // Arms (shirt), hanging at the sides, swinging against the legs when walking.
   const double arm_top = shoulder_z - 0.02, arm_bottom = std::max(0.1, hip_z - 0.1 * person.height);
   for (double side : {1.0, -1.0})
-    add(Primitive::Shape::cylinder,
-        body_pose * pose(Vec3(0, side * (half_w - arm_r), 0.5 * (arm_top + arm_bottom))),
-        Vec3(arm_r, arm_r, 0.5 * (arm_top - arm_bottom)), &person.shirt, body);
+    add_limb(Vec3(0, side * (half_w - arm_r), arm_top), arm_top - arm_bottom, arm_r,
+             -0.7 * side * ps.gait_swing, &person.shirt);
   // Legs (trousers).
   if (!ps.sitting) {
+    // A swung leg is lengthened to still reach the floor (the stance of a stride).
+    const double leg_top = hip_z + 0.05;
     for (double side : {1.0, -1.0})
-      add(Primitive::Shape::cylinder, body_pose * pose(Vec3(0, side * leg_y, 0.5 * (hip_z + 0.05))),
-          Vec3(leg_r, leg_r, 0.5 * (hip_z + 0.05)), &person.trousers, body);
+      add_limb(Vec3(0, side * leg_y, leg_top), leg_top / std::cos(ps.gait_swing), leg_r,
+               side * ps.gait_swing, &person.trousers);
   } else {
     // Thighs horizontal toward the facing direction, shins vertical from the knees.
     const double thigh = 0.45 * person.height / 1.75;

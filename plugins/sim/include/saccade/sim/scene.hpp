@@ -218,6 +218,9 @@ struct PersonState {
   double head_pitch = 0.0;                // + = looking down
   bool speaking = false;
   const Utterance* utterance = nullptr;   // the one in progress, if speaking
+  // Walking: the legs' swing from the vertical (rad, + = left leg forward, right leg back; the
+  // arms swing the other way), a sine of the distance walked; 0 when standing or sitting.
+  double gait_swing = 0.0;
 };
 
 PersonState person_at(const Scene& scene, const Person& person, double t);
