@@ -115,10 +115,12 @@ nodes:
       gate: { from: fine_motion.detected, sync: exact }    # only when fine motion was detected
     # open: the band width per depth (the paper: "size depends on the mean depth"); 6.5 px*m
     # makes a 0.45 m wide person about 4 sigma wide on the 64-px map through 58 deg.
-    # open: how to subsample to 64 x 64. `linear` (bilinear gray, nearest depth) costs a tenth
-    # of `area` at 640 x 480 and keeps sharper differences: the walker's blobs reach 40 px on
-    # 13 of 90 walking frames instead of 3.
-    params: { size: 64, fraction: 0.6, min_area: 40, sigma_at_1m: 6.5, interpolation: linear }
+    # kernel 7: "(2) is applied on the subsampled reference images", i.e. Eq. 2 with its 7 x 7
+    # mean, which joins a walker's two thin edges into one blob (Table II's coarse row: recall
+    # 9 -> 17 % with it). open: how to subsample to 64 x 64. `linear` (bilinear gray, nearest
+    # depth) costs a tenth of `area` at 640 x 480 and keeps sharper differences.
+    params: { size: 64, kernel: 7, fraction: 0.6, min_area: 40, sigma_at_1m: 6.5,
+              interpolation: linear }
   sound:
     plugin: saccade.audio.itd_localizer
     # Fired by each frame's filtered audio block (1470 samples at 30 FPS, the paper's 33 ms

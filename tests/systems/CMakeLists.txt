@@ -24,7 +24,7 @@ if(TARGET saccade AND TARGET saccade_drivers AND TARGET saccade_io AND TARGET sa
                    $<TARGET_FILE:saccade> ${CMAKE_CURRENT_BINARY_DIR}/ratajczak2016_table2.md
                    --quick)
   # Disabled (listed by ctest as "Not Run (Disabled)") until the model reaches the paper's
-  # figures: it currently measures precision 0.44, F 0.14 (docs/systems.md explains the recall
+  # figures: it currently measures precision 0.50, F 0.23 (docs/systems.md explains the recall
   # gap). Run it by hand: ctest --preset release -R ratajczak2016_eval, after removing DISABLED.
   set_tests_properties(systems.ratajczak2016_eval PROPERTIES TIMEOUT 900 LABELS systems
                        DISABLED TRUE)
