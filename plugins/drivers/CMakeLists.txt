@@ -18,8 +18,7 @@ set_property(GLOBAL APPEND PROPERTY SACCADE_FIRST_PARTY_PLUGINS saccade_drivers)
 if(BUILD_TESTING)
   file(GLOB _driver_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
   add_executable(saccade_drivers_tests ${CMAKE_SOURCE_DIR}/tests/doctest_main.cpp ${_driver_tests})
-  target_include_directories(saccade_drivers_tests PRIVATE ${CMAKE_SOURCE_DIR}/plugins/io)
-  target_link_libraries(saccade_drivers_tests PRIVATE saccade_core saccade_sim doctest::doctest
+  target_link_libraries(saccade_drivers_tests PRIVATE saccade_test_harness saccade_sim
     opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio opencv_calib3d PkgConfig::SNDFILE
     nlohmann_json::nlohmann_json)
   # The round trip runs `saccade run` with the file writers of saccade_io (and saccade_io_pcl,
@@ -32,8 +31,8 @@ if(BUILD_TESTING)
   endfunction()
   cmake_language(DEFER DIRECTORY ${CMAKE_SOURCE_DIR} CALL _saccade_drivers_tests_pcl)
   target_compile_definitions(saccade_drivers_tests PRIVATE
-    SACCADE_IO_PLUGIN="$<TARGET_FILE:saccade_drivers>"
-    SACCADE_IO_TEST_DIR="${CMAKE_CURRENT_BINARY_DIR}/test-files"
+    SACCADE_TEST_PLUGIN="$<TARGET_FILE:saccade_drivers>"
+    SACCADE_TEST_DIR="${CMAKE_CURRENT_BINARY_DIR}/test-files"
     SACCADE_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
     SACCADE_CLI="$<TARGET_FILE:saccade>"
     SACCADE_HAVE_PCL_IO=$<BOOL:$<TARGET_EXISTS:saccade_io_pcl>>)

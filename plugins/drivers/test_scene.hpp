@@ -2,7 +2,7 @@
 // person walking across in front of the robot, a box, a tone, and every sensor mount.
 #pragma once
 
-#include "test_support.hpp"
+#include <saccade/test/harness.hpp>
 
 #include <string>
 
