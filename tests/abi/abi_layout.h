@@ -218,8 +218,20 @@ int saccade_abi_c_use(void);
   SACCADE_ABI_FIELD(saccade_entry_t, init)                                                     \
   SACCADE_ABI_FIELD(saccade_entry_t, deinit)                                                   \
   SACCADE_ABI_FIELD(saccade_entry_t, get_factory)                                              \
+  SACCADE_ABI_SIZE(saccade_ext_state_t)                                                        \
+  SACCADE_ABI_FIELD(saccade_ext_state_t, struct_size)                                          \
+  SACCADE_ABI_FIELD(saccade_ext_state_t, model_param)                                          \
+  SACCADE_ABI_FIELD(saccade_ext_state_t, save)                                                 \
+  SACCADE_ABI_FIELD(saccade_ext_state_t, load)                                                 \
+  SACCADE_ABI_SIZE(saccade_ext_train_t)                                                        \
+  SACCADE_ABI_FIELD(saccade_ext_train_t, struct_size)                                          \
+  SACCADE_ABI_FIELD(saccade_ext_train_t, flags)                                                \
+  SACCADE_ABI_FIELD(saccade_ext_train_t, begin)                                                \
+  SACCADE_ABI_FIELD(saccade_ext_train_t, add)                                                  \
+  SACCADE_ABI_FIELD(saccade_ext_train_t, fit)                                                  \
   SACCADE_ABI_CONST(SACCADE_ABI_MAJOR)                                                         \
   SACCADE_ABI_CONST(SACCADE_ABI_MINOR)                                                         \
+  SACCADE_ABI_CONST(SACCADE_TRAIN_INCREMENTAL)                                                 \
   SACCADE_ABI_CONST(SACCADE_OK)                                                                \
   SACCADE_ABI_CONST(SACCADE_NO_OUTPUT)                                                         \
   SACCADE_ABI_CONST(SACCADE_END_OF_STREAM)                                                     \
