@@ -284,15 +284,16 @@ std::string describe(const saccade_packet_t* p) {
 // ---- content ---------------------------------------------------------------------------------
 
 namespace {
-template <class T>
-void put(std::vector<uint8_t>& out, const T& v) {
-  const auto* b = reinterpret_cast<const uint8_t*>(&v);
-  out.insert(out.end(), b, b + sizeof v);
-}
+// resize + memcpy rather than insert: GCC 12 warns (-Wstringop-overflow) on the insert path.
 void put_bytes(std::vector<uint8_t>& out, const void* data, size_t n) {
   if (!data || !n) return;
-  const auto* b = static_cast<const uint8_t*>(data);
-  out.insert(out.end(), b, b + n);
+  const size_t at = out.size();
+  out.resize(at + n);
+  std::memcpy(out.data() + at, data, n);
+}
+template <class T>
+void put(std::vector<uint8_t>& out, const T& v) {
+  put_bytes(out, &v, sizeof v);
 }
 void put_str(std::vector<uint8_t>& out, const char* s, size_t max) {
   size_t n = strnlen(s, max);
