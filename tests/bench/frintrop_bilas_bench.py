@@ -76,7 +76,9 @@ def parse_args():
                    help="few scans; check that the figures are printed (no timing checks)")
     args = a.parse_args()
     if args.smoke:
-        args.scans, args.frames, args.repeat, args.runs = 1, 4, 1, 1
+        # Two scans, so that the replay alternates as in the real run. (With a single scan the
+        # sanitizer build's LeakSanitizer crashed in its own tracer at exit: see the notes.)
+        args.scans, args.frames, args.repeat, args.runs = 2, 4, 1, 1
     if min(args.scans, args.frames, args.repeat, args.runs) < 1:
         a.error("--scans, --frames, --repeat and --runs must be positive")
     return args
