@@ -23,6 +23,8 @@ packages=(
   libsamplerate0-dev
   # test oracles for the systems (scipy, scikit-learn) and OpenCV's sample data
   python3-scipy python3-sklearn opencv-doc opencv-data
+  # System 2: libsvm C-SVC (svm-train/svm-predict are the parity oracle), fuzzylite engine and CLI
+  libsvm-dev libsvm-tools libfuzzylite-dev fuzzylite
 )
 
 missing=()
