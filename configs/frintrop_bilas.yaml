@@ -14,19 +14,26 @@
 #          w(map) = map / sqrt(#local maxima near the global maximum)
 #   §4.3   global maximum -> region growing -> elliptic focus -> inhibition of return, N foci
 #
-# The classifier stage of §6 (Haar features -> AdaBoost on the focus regions,
-# saccade.features.haar and saccade.classify.adaboost) is not in this graph yet: no model has
-# been trained for the focus regions. A later change trains it with `saccade train` and adds
-# the two nodes here.
+#   §6     the focus regions only are classified: Haar-like features of each region of the
+#          reflectance image (integral images) -> boosted stumps (AdaBoost), one-vs-all over
+#          chair / person / other object / background; the model configs/models/bilas_objects.txt
+#          is trained by `saccade train` on patches of simulated scans with truth
+#          (tests/systems/frintrop_bilas_dataset.py; docs/systems.md, "Classification of the
+#          focus regions", gives the commands and the held-out figures)
 #
 # Outputs (relative paths: `--out DIR` puts them in DIR), one file per scan k:
 #   frintrop_bilas/depth_k.png        the depth image (Eq. 1) with the foci, numbered #0 (first)
 #                                     to #4, as ellipses over their regions
 #   frintrop_bilas/reflectance_k.png  the reflectance image with the same foci
 #   frintrop_bilas/saliency_k.png     the global saliency map S (heat map) with the foci
+#   frintrop_bilas/recognized_k.png   the reflectance image with each focus region labelled by
+#                                     its class ("background": nothing recognized)
 #   frintrop_bilas.jsonl              per scan one "objects" record: the foci in the order
 #                                     attended (box and semi-axes in scan pixels, peak and mean
 #                                     saliency, region area in map pixels)
+#   frintrop_bilas_objects.jsonl      per scan one "objects" record: the recognized objects,
+#                                     the foci in the same order with label = class and score =
+#                                     the class's AdaBoost margin in [-1, 1]
 #
 # Run on the simulated office and corridor (configs/scenes/office_corridor.yaml, 30 s, one scan
 # every 2 s):
@@ -151,6 +158,27 @@ nodes:
     params: { max_foci: 5, similarity: 0.25, inhibition: 0.5, stop_fraction: 0.1,
               connectivity: 8, label: "" }
 
+  # §6: classification of the focus regions only. Haar-like features of each focus box (the
+  # 24 px window's 10,344 features; only the ~200 the model reads are computed) -> AdaBoost.
+  # open: the paper's classifier (Viola-Jones, trained on office chairs and the robot) runs on
+  # both laser images; one mode is used here, the reflectance image (its held-out accuracy is
+  # as good as the depth image's, docs/systems.md), and one classifier rather than a cascade:
+  # only 5 regions a scan are classified.
+  haar:
+    plugin: saccade.features.haar
+    inputs:
+      image: reflectance_image.image
+      regions: { from: foci.objects, sync: exact }
+    # must equal the haar node of configs/models/bilas_objects_train.yaml (the model's feature
+    # numbers refer to this feature set)
+    params: { window: 24, position_step: 2, size_step: 2, model: models/bilas_objects.txt }
+  classifier:
+    plugin: saccade.classify.adaboost
+    inputs:
+      features: haar.features
+      objects: { from: foci.objects, sync: exact }
+    params: { model: models/bilas_objects.txt }
+
   # Outputs: the paper's figures (the foci on the laser images), and the foci as JSON lines.
   depth_view:
     plugin: saccade.io.overlay
@@ -172,6 +200,13 @@ nodes:
       objects: { from: foci.objects, sync: exact }
     params: { alpha: 1.0, colormap: inferno, shape: ellipse, thickness: 1, scores: false,
               font_scale: 0.4, color: [255, 255, 0] }
+  recognized_view:
+    plugin: saccade.io.overlay
+    inputs:
+      image: reflectance_image.image
+      objects: { from: classifier.labeled, sync: exact }
+    params: { shape: ellipse, thickness: 1, scores: false, font_scale: 0.35,
+              color: [0, 200, 255] }
   depth_file:
     plugin: saccade.io.image_writer
     inputs: { image: depth_view.rendered }
@@ -184,7 +219,15 @@ nodes:
     plugin: saccade.io.image_writer
     inputs: { image: saliency_view.rendered }
     params: { path: "frintrop_bilas/saliency_{index:03}.png" }
+  recognized_file:
+    plugin: saccade.io.image_writer
+    inputs: { image: recognized_view.rendered }
+    params: { path: "frintrop_bilas/recognized_{index:03}.png" }
   foci_log:
     plugin: saccade.io.jsonl_writer
     inputs: { objects: foci.objects }
     params: { path: frintrop_bilas.jsonl }
+  objects_log:
+    plugin: saccade.io.jsonl_writer
+    inputs: { objects: classifier.labeled }
+    params: { path: frintrop_bilas_objects.jsonl }
