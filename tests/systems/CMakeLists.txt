@@ -58,3 +58,17 @@ if(TARGET saccade AND TARGET saccade_drivers AND TARGET saccade_laser AND TARGET
                    ${CMAKE_CURRENT_BINARY_DIR}/frintrop_bilas_run)
   set_tests_properties(systems.frintrop_bilas_run PROPERTIES TIMEOUT 300 LABELS systems)
 endif()
+
+# System 3's §5.2 comparison of the laser modes (docs/systems.md, "Hit rates of the foci"): truth
+# objects hit within the first 1, 3, 5 foci for depth only, reflectance only and both, modes
+# switched by --set; here on four viewpoints of configs/scenes/eval/frintrop/ with one seed and
+# w() only (--quick; the full table, ten viewpoints, two seeds and N(), is the command in
+# docs/systems.md). Fails when both modes' k = 5 hit rate is far below the documented one.
+if(TARGET saccade AND TARGET saccade_drivers AND TARGET saccade_laser AND TARGET saccade_io
+   AND TARGET saccade_io_pcl AND TARGET saccade_saliency AND TARGET saccade_fusion
+   AND TARGET saccade_attention AND TARGET saccade_features AND TARGET saccade_classify)
+  add_test(NAME systems.frintrop_hitrate
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/frintrop_hitrate_eval.py
+                   $<TARGET_FILE:saccade> ${CMAKE_CURRENT_BINARY_DIR}/frintrop_hitrate.md --quick)
+  set_tests_properties(systems.frintrop_hitrate PROPERTIES TIMEOUT 300 LABELS systems)
+endif()

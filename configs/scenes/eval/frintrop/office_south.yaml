@@ -1,0 +1,8 @@
+# System 3 hit-rate evaluation, viewpoint: the office from the north, facing the south wall (warning sign, chairs, bin, box).
+name: frintrop_office_south
+base: office_base.yaml
+seed: 42
+
+robot:
+  path:
+    - {t: 0, at: [2.4, 3.2], yaw_deg: -70}
