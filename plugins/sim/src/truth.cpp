@@ -1,13 +1,17 @@
-// Ground truth of rendered frames (truth.hpp): per person the projected body and head boxes,
+// Ground truth of rendered frames (truth.hpp): per person the visible body box and the head box,
 // the visible fraction (pixels of the owner buffer / pixels of an unoccluded re-cast of that
 // person alone), the head-pose class, positions in the optical and world frames; per solid its
 // box and visibility; the room of the sensor. Laser truth does the same in range-image pixels.
 //
 // Boxes are x, y, w, h in pixel-edge coordinates (pixel (i, j) covers [i, i+1) × [j, j+1), so a
-// point projected at OpenCV coordinate u lies at u + 0.5), clipped to the image. A camera box
-// is the exact bound of the primitive outlines: ellipsoids and the discs closing cylinders by
-// their image conics (dual quadrics), boxes by their corners; an object reaching behind the
-// camera falls back to the bounds of its unoccluded silhouette.
+// point projected at OpenCV coordinate u lies at u + 0.5), clipped to the image. The outline
+// of a selection is the exact bound of its primitives: ellipsoids and the discs closing
+// cylinders by their image conics (dual quadrics), boxes by their corners; an object reaching
+// behind the camera falls back to the bounds of its unoccluded silhouette. A camera person box
+// is modal, what an annotator draws around what can be seen: the bounds of the person's pixels
+// in the owner buffer, each side moved out to the outline where it lies within a pixel of it
+// (that side is not hidden, so it keeps the outline's sub-pixel position). Head and solid
+// boxes are the outlines (amodal).
 #include "saccade/sim/truth.hpp"
 
 #include <nlohmann/json.hpp>
@@ -164,6 +168,20 @@ struct Seen {
   Bounds box;
   double visibility = 0;
 };
+
+// The modal box: the bounds of the visible pixels, each side replaced by the outline's (the
+// analytic one, or the unoccluded silhouette's) where it is within a pixel of it.
+Bounds modal_box(const Bounds& pixels, const Seen& outline) {
+  if (pixels.empty() || outline.box.empty()) return pixels;
+  const Bounds& o = outline.box;
+  Bounds b = pixels;
+  b.x0 = pixels.x0 < o.x0 + 1 ? o.x0 : pixels.x0;
+  b.y0 = pixels.y0 < o.y0 + 1 ? o.y0 : pixels.y0;
+  b.x1 = pixels.x1 > o.x1 - 1 ? o.x1 : pixels.x1;
+  b.y1 = pixels.y1 > o.y1 - 1 ? o.y1 : pixels.y1;
+  return b;
+}
+
 Seen measure(const World& world, const Selection& s, const PinholeCamera& cam, double visible) {
   Seen out;
   Bounds analytic;
@@ -237,9 +255,10 @@ FrameTruth camera_truth(const World& world, const PinholeCamera& camera,
   truth.room = room_label(scene, eye);
   const Iso3 camera_T_world = camera.world_T_camera.inverse();
 
-  // Visible pixels per owner, from the rendered owner buffer.
+  // Visible pixels per owner, from the rendered owner buffer, and their bounds per person.
   std::vector<double> body(scene.people.size(), 0), head(scene.people.size(), 0),
       solid(scene.solids.size(), 0);
+  std::vector<Bounds> seen_bounds(scene.people.size());
   CV_Assert(images.owner.type() == CV_32S);
   for (int y = 0; y < images.owner.rows; ++y) {
     const int32_t* row = images.owner.ptr<int32_t>(y);
@@ -247,8 +266,14 @@ FrameTruth camera_truth(const World& world, const PinholeCamera& camera,
       if (!row[x]) continue;
       const auto kind = Owner::Kind(uint32_t(row[x]) >> 24);
       const size_t index = size_t(row[x] & 0xffffff);
-      if (kind == Owner::Kind::person_body && index < body.size()) body[index] += 1;
-      if (kind == Owner::Kind::person_head && index < head.size()) head[index] += 1, body[index] += 1;
+      const bool person_body = kind == Owner::Kind::person_body && index < body.size();
+      const bool person_head = kind == Owner::Kind::person_head && index < head.size();
+      if (person_head) head[index] += 1;
+      if (person_body || person_head) {
+        body[index] += 1;
+        seen_bounds[index].add(x, y);
+        seen_bounds[index].add(x + 1, y + 1);
+      }
       if (kind == Owner::Kind::solid && index < solid.size()) solid[index] += 1;
     }
   }
@@ -265,7 +290,7 @@ FrameTruth camera_truth(const World& world, const PinholeCamera& camera,
     PersonTruth p;
     p.index = int(i);
     p.id = person.id;
-    set_box(p.box, all.box);
+    set_box(p.box, modal_box(seen_bounds[i], all));
     set_box(p.head_box, face.box);
     p.visibility = all.visibility;
     p.head_visibility = face.visibility;

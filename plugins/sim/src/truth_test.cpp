@@ -2,7 +2,9 @@
 // cylinder (body, up to the neck) and a sphere (head, above it) at a known place in front of a pinhole camera whose
 // optical frame is built here; boxes from the pinhole projection of the cylinder's tangent
 // planes and rims and of the sphere's tangent planes; visibility with and without a box
-// hiding half of the person; head-pose classes from known head yaws; the room label.
+// hiding half of the person; the modal person box against the hand-computed edges of two
+// occluders (one hiding the left half, a low wall hiding the legs); head-pose classes from
+// known head yaws; the room label.
 #include "saccade/sim/truth.hpp"
 
 #include <doctest/doctest.h>
@@ -55,7 +57,9 @@ struct Setup {
     camera.world_T_camera.translation() = Vec3(0, 0, eye);
   }
 
-  World world(bool occluder) {
+  enum class Occluder { none, left_half, low_wall };
+
+  World world(Occluder occluder) {
     World w;
     w.scene = &scene;
     const Person& p = scene.people[0];
@@ -75,20 +79,22 @@ struct Setup {
     head.material = &p.shirt;
     head.owner = Owner{Owner::Kind::person_head, 0};
     w.primitives.push_back(head);
-    if (occluder) {
-      // A box over world y in [0, 1] in front of the person: its edge on the vertical plane
-      // through the camera (y = 0) hides exactly the left half of the person.
+    if (occluder != Occluder::none) {
+      // left_half: a box over world y in [0, 1] in front of the person; its edge on the
+      // vertical plane through the camera (y = 0) hides exactly the left half of the person.
+      // low_wall: a box 1 m high over world y in [-1, 1], x in [1.9, 2.1], hiding the legs.
+      const bool half = occluder == Occluder::left_half;
       Solid s;
-      s.id = "screen";
+      s.id = half ? "screen" : "wall";
       s.label = "box";
-      s.center = Vec3(2.0, 0.5, 0);
-      s.size = Vec3(0.2, 1.0, 2.5);
+      s.center = half ? Vec3(2.0, 0.5, 0) : Vec3(2.0, 0.0, 0);
+      s.size = half ? Vec3(0.2, 1.0, 2.5) : Vec3(0.2, 2.0, 1.0);
       scene.solids = {s};
       Primitive box;
       box.shape = Primitive::Shape::box;
       box.world_T_local = Iso3::Identity();
-      box.world_T_local.translation() = Vec3(2.0, 0.5, 1.25);
-      box.half = Vec3(0.1, 0.5, 1.25);
+      box.world_T_local.translation() = s.center + Vec3(0, 0, s.size.z() / 2);
+      box.half = s.size / 2;
       box.material = &scene.solids[0].material;
       box.owner = Owner{Owner::Kind::solid, 0};
       w.primitives.push_back(box);
@@ -96,7 +102,7 @@ struct Setup {
     return w;
   }
 
-  FrameTruth truth(bool occluder) {
+  FrameTruth truth(Occluder occluder = Occluder::none) {
     const World w = world(occluder);
     CameraImages images;
     CameraNoise noise;
@@ -110,7 +116,7 @@ struct Setup {
 
 TEST_CASE("truth: body and head boxes are the pinhole projection of the cylinder and sphere") {
   Setup s;
-  const FrameTruth t = s.truth(false);
+  const FrameTruth t = s.truth();
   REQUIRE(t.people.size() == 1);
   const PersonTruth& p = t.people[0];
   const double f = s.camera.fx;
@@ -153,11 +159,20 @@ TEST_CASE("truth: body and head boxes are the pinhole projection of the cylinder
 
 TEST_CASE("truth: a box hiding half of the person gives visibility 0.5, and its own box") {
   Setup s;
-  const FrameTruth t = s.truth(true);
+  const FrameTruth t = s.truth(Setup::Occluder::left_half);
   REQUIRE(t.people.size() == 1);
   CHECK(t.people[0].visibility == doctest::Approx(0.5).epsilon(0.06));
-  // The amodal box does not shrink behind the occluder.
-  CHECK(t.people[0].box[2] == doctest::Approx(s.truth(false).people[0].box[2]));
+  // The modal box starts at the occluder's edge: pixel columns up to 159 (centres u < cx =
+  // 159.5) are hidden, 160 is the first visible one. Its other sides are the outline's.
+  const PersonTruth whole = s.truth().people[0];
+  CHECK(t.people[0].box[0] == doctest::Approx(160.0));
+  CHECK(t.people[0].box[0] + t.people[0].box[2] ==
+        doctest::Approx(whole.box[0] + whole.box[2]).epsilon(1e-9));
+  CHECK(t.people[0].box[1] == doctest::Approx(whole.box[1]).epsilon(1e-9));
+  CHECK(t.people[0].box[3] == doctest::Approx(whole.box[3]).epsilon(1e-9));
+  // The head box stays the projected head (amodal), half of it hidden.
+  CHECK(t.people[0].head_box[2] == doctest::Approx(whole.head_box[2]).epsilon(1e-9));
+  CHECK(t.people[0].head_visibility == doctest::Approx(0.5).epsilon(0.06));
   REQUIRE(t.solids.size() == 1);
   const SolidTruth& b = t.solids[0];
   CHECK(b.label == "box");
@@ -171,6 +186,28 @@ TEST_CASE("truth: a box hiding half of the person gives visibility 0.5, and its 
   CHECK(b.position_world.z() == doctest::Approx(1.25));
 }
 
+TEST_CASE("truth: a low wall hiding the legs cuts the modal box at the wall's top edge") {
+  Setup s;
+  const FrameTruth t = s.truth(Setup::Occluder::low_wall);
+  const PersonTruth whole = s.truth().people[0];
+  REQUIRE(t.people.size() == 1);
+  const PersonTruth& p = t.people[0];
+  // The wall's silhouette ends at its far top edge (x = 2.1 m, 1 m high, 0.6 m below the eye):
+  // v = cy + f · 0.6 / 2.1 = 198.7, i.e. 199.2 in pixel-edge coordinates. Rows whose centre
+  // lies above it show the person: the box ends at the first hidden row, 199.
+  const double v_wall = s.camera.cy + s.camera.fx * (s.eye - 1.0) / 2.1 + 0.5;
+  REQUIRE(v_wall == doctest::Approx(199.2).epsilon(1e-3));
+  CHECK(p.box[1] + p.box[3] == doctest::Approx(199.0));
+  // Top and sides are not hidden: the outline's, as without the wall.
+  CHECK(p.box[1] == doctest::Approx(whole.box[1]).epsilon(1e-9));
+  CHECK(p.box[0] == doctest::Approx(whole.box[0]).epsilon(1e-9));
+  CHECK(p.box[2] == doctest::Approx(whole.box[2]).epsilon(1e-9));
+  // Visibility (unchanged by the box rule): the body is 2·f·r / sqrt(d² − r²) = 46.3 px wide;
+  // the wall hides its rows 199–239 (41 · 46.3 = 1900 px) of about 5500 px of body and head
+  // (body from its top rim at v ≈ 127, head ≈ 19 px across): 1 − 1900 / 5500 ≈ 0.65.
+  CHECK(p.visibility == doctest::Approx(0.65).epsilon(0.08));
+}
+
 TEST_CASE("truth: head-pose class from the head's yaw relative to the camera") {
   CHECK(head_pose_class(0) == 'A');
   CHECK(head_pose_class(14.9) == 'A');
@@ -179,7 +216,7 @@ TEST_CASE("truth: head-pose class from the head's yaw relative to the camera") {
   CHECK(head_pose_class(40) == 'C');
   for (auto [yaw, cls] : {std::pair{0.0, 'A'}, std::pair{25.0, 'B'}, std::pair{90.0, 'C'}}) {
     Setup s(yaw);
-    const FrameTruth t = s.truth(false);
+    const FrameTruth t = s.truth();
     REQUIRE(t.people.size() == 1);
     // The head is 3.5 cm above the eye: the angle is the yaw and a 0.7° elevation.
     const double elevation = std::atan2(s.scene.people[0].height - 0.115 - s.eye, 2.98);
@@ -193,7 +230,7 @@ TEST_CASE("truth: head-pose class from the head's yaw relative to the camera") {
 TEST_CASE("truth: room label from the sensor position; JSON keys") {
   Setup s;
   s.camera.world_T_camera.translation() = Vec3(-2, 0, 1.6);  // outside the kitchen
-  FrameTruth t = s.truth(false);
+  FrameTruth t = s.truth();
   CHECK(t.room == "");
   t.sounds.push_back({"radio", 0.5, 2.0, 1e-4});
   const nlohmann::json j = to_json(t);

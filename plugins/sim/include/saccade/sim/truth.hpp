@@ -1,4 +1,4 @@
-// Ground truth of a rendered frame: per person the projected body and head boxes with the
+// Ground truth of a rendered frame: per person the visible body box and the head box with the
 // visible fraction, head-pose class, 3D position; per solid its box; the room; active sounds.
 // Serialized as one JSON document per frame (schema in docs/scenes.md) and as objects.
 #pragma once
@@ -23,8 +23,10 @@ char head_pose_class(double angle_deg);
 struct PersonTruth {
   int index = -1;          // into Scene::people
   std::string id;
-  double box[4] = {0, 0, 0, 0};       // projected body bounds x, y, w, h (clipped to the image)
-  double head_box[4] = {0, 0, 0, 0};
+  // Camera: bounds x, y, w, h of the visible part of body and head (modal: what an annotator
+  // draws; clipped to the image). Laser: bounds of the readings that hit the person.
+  double box[4] = {0, 0, 0, 0};
+  double head_box[4] = {0, 0, 0, 0};  // camera: the projected head ellipse (amodal)
   double visibility = 0.0;  // visible pixels / pixels it would cover without occluders
   double head_visibility = 0.0;
   Vec3 position_camera;     // head-centre-under-foot: floor point, optical frame
