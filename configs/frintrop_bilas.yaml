@@ -171,7 +171,8 @@ nodes:
       regions: { from: foci.objects, sync: exact }
     # must equal the haar node of configs/models/bilas_objects_train.yaml (the model's feature
     # numbers refer to this feature set)
-    params: { window: 24, position_step: 2, size_step: 2, model: models/bilas_objects.txt }
+    params: { window: 24, position_step: 2, size_step: 2, margin: 1.0,
+              model: models/bilas_objects.txt }
   classifier:
     plugin: saccade.classify.adaboost
     inputs:

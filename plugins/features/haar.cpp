@@ -2,8 +2,8 @@
 // types, haar_features.hpp) of image regions, for a boosted classifier applied to focus regions
 // (Frintrop et al., BILAS, §6; Viola & Jones 2004 §2).
 //
-// Each region (an object's box, clipped to the image; the whole image without `regions`) is
-// resized to window × window (cv::INTER_AREA; the aspect ratio is not kept), converted to gray
+// Each region (an object's box grown by `margin` on every side, clipped to the image; the
+// whole image without `regions`) is resized to window × window (cv::INTER_AREA; the aspect ratio is not kept), converted to gray
 // (BT.601) and its features computed from its integral image (cv::integral) with variance
 // normalization: value = (mean of the white cells − mean of the black cells) / σ of the window.
 // A flat window (σ ≤ 1e-6 input gray units) or one with a non-finite pixel gives zeros, as
@@ -22,6 +22,9 @@
 //   size_step      int px in [1, 64]: cell sizes are its multiples (default 2); steps 1, 1 give
 //                  the full set (162,336 features at 24 px), the defaults 2, 2 a subset of
 //                  10,344 (about 1/16: faster to train)
+//   margin         float in [0, 2] (default 0): fraction of the box's width (height) added on
+//                  its left and right (top and bottom) before clipping: context around a
+//                  region, e.g. a focus region that lies inside its object
 //   model          path, default "" (all features): a saccade.classify.adaboost model file; only
 //                  its `used` features are computed, in the ascending order of the `used` line,
 //                  and its `feature_count` must equal this set's size
@@ -31,7 +34,7 @@
 //   haar:
 //     plugin: saccade.features.haar
 //     inputs: { image: reflectance.image, regions: foa.foci }
-//     params: { window: 24, model: models/bilas_objects.txt }
+//     params: { window: 24, margin: 0.5, model: models/bilas_objects.txt }
 #include "haar_features.hpp"
 
 #include <saccade/opencv.hpp>
@@ -131,13 +134,18 @@ class Haar : public Node {
             "Step of the features' corners in the window; 1 = every position."))
         .param(Param::Int("size_step", 2).range(1, 64).unit("px").doc(
             "Cell sizes are multiples of this; 1 = every size."))
+        .param(Param::Float("margin", 0.0).range(0.0, 2.0).doc(
+            "Fraction of a box's width (height) added on its left and right (top and bottom)."))
         .param(Param::Path("model", "").doc(
             "AdaBoost model file: compute only its used features, in ascending index order."))
         .param(Param::Bool("names", false).doc("Name every element of the output vector."));
   }
 
   explicit Haar(const Params& p)
-      : set_(geometry(p)), evaluator_(set_), names_(p.get_bool("names")) {
+      : set_(geometry(p)),
+        evaluator_(set_),
+        names_(p.get_bool("names")),
+        margin_(p.get_float("margin")) {
     const std::string model = p.get_path("model");
     if (model.empty()) {
       selected_.resize(set_.size());
@@ -180,10 +188,11 @@ class Haar : public Node {
                                                " regions x " + std::to_string(f) +
                                                " features do not fit in one vector");
     // Check every box before allocating the output.
-    for (uint32_t k = 0; k < objects.count; ++k) box_of(objects, k, image.size());
+    for (uint32_t k = 0; k < objects.count; ++k) box_of(objects, k, image.size(), margin_);
     Output<saccade_vector_t> out = ctx.alloc_vector("features", uint32_t(total), names_);
     for (uint32_t k = 0; k < objects.count; ++k)
-      row(image, in.format(), box_of(objects, k, image.size()), out->data + size_t(k) * f);
+      row(image, in.format(), box_of(objects, k, image.size(), margin_),
+          out->data + size_t(k) * f);
     if (names_) write_names(out->names, objects.count);
   }
 
@@ -204,8 +213,10 @@ class Haar : public Node {
     return g;
   }
 
-  // The pixel rectangle of object k's box, clipped to the image (may be empty).
-  static cv::Rect box_of(const saccade_objects_t& objects, uint32_t k, cv::Size size) {
+  // The pixel rectangle of object k's box grown by `margin` (a fraction of its width and
+  // height on each side), clipped to the image (may be empty).
+  static cv::Rect box_of(const saccade_objects_t& objects, uint32_t k, cv::Size size,
+                         double margin) {
     const auto* o = reinterpret_cast<const saccade_object_t*>(
         reinterpret_cast<const uint8_t*>(objects.items) + size_t(k) * objects.item_size);
     if (!(o->flags & SACCADE_OBJECT_HAS_BOX))
@@ -218,10 +229,11 @@ class Haar : public Node {
                     "input 'regions': object " + std::to_string(k) + " has an invalid box (" +
                         std::to_string(b[0]) + ", " + std::to_string(b[1]) + ", " +
                         std::to_string(b[2]) + " x " + std::to_string(b[3]) + ")");
-    const double x0 = std::max(0.0, std::floor(double(b[0])));
-    const double y0 = std::max(0.0, std::floor(double(b[1])));
-    const double x1 = std::min(double(size.width), std::ceil(double(b[0]) + b[2]));
-    const double y1 = std::min(double(size.height), std::ceil(double(b[1]) + b[3]));
+    const double dx = margin * b[2], dy = margin * b[3];
+    const double x0 = std::max(0.0, std::floor(double(b[0]) - dx));
+    const double y0 = std::max(0.0, std::floor(double(b[1]) - dy));
+    const double x1 = std::min(double(size.width), std::ceil(double(b[0]) + b[2] + dx));
+    const double y1 = std::min(double(size.height), std::ceil(double(b[1]) + b[3] + dy));
     if (!(x1 > x0) || !(y1 > y0)) return {};
     return cv::Rect(int(x0), int(y0), int(x1 - x0), int(y1 - y0));
   }
@@ -258,6 +270,7 @@ class Haar : public Node {
   HaarFeatureSet set_;
   HaarEvaluator evaluator_;
   bool names_;
+  double margin_;
   std::vector<uint32_t> selected_;
   std::vector<std::string> name_table_;
   cv::Mat small_, gray_, window_;  // reused between calls

@@ -226,6 +226,27 @@ TEST_CASE("haar: a model restricts the output to its used features, in ascending
                  "expected 'saccade_adaboost 1'"));
 }
 
+TEST_CASE("haar: margin grows every box on each side by a fraction of its size, then clips") {
+  Harness h;
+  auto plain = h.make(kId);
+  auto grown = h.make(kId, {{"margin", "0.5"}});
+  const cv::Mat img = random_mat(60, 80, CV_8UC1, 17);
+  // 20 x 10 at (30, 20) grown by 10 and 5 px a side is 40 x 20 at (20, 15); one near the
+  // corner, 10 x 10 at (2, 3), grows to (-3, -2)-(17, 18) and is clipped to 17 x 18 at (0, 0).
+  const auto with_margin = values_of(h.run(
+      *grown, {h.image(img, SACCADE_PIXEL_GRAY8),
+               h.objects({{"mid", 30, 20, 20, 10}, {"corner", 2, 3, 10, 10}})})[0]);
+  const auto by_hand = values_of(h.run(
+      *plain, {h.image(img, SACCADE_PIXEL_GRAY8),
+               h.objects({{"mid", 20, 15, 40, 20}, {"corner", 0, 0, 17, 18}})})[0]);
+  const auto unchanged = values_of(
+      h.run(*plain, {h.image(img, SACCADE_PIXEL_GRAY8),
+                     h.objects({{"mid", 30, 20, 20, 10}, {"corner", 2, 3, 10, 10}})})[0]);
+  REQUIRE(with_margin.size() == 2 * 10344);
+  CHECK(with_margin == by_hand);
+  CHECK(with_margin != unchanged);
+}
+
 TEST_CASE("haar: bad regions and params are refused with what was wrong") {
   Harness h;
   auto node = h.make(kId);

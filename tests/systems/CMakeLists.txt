@@ -46,11 +46,11 @@ if(TARGET saccade AND TARGET saccade_io AND TARGET saccade_saliency AND TARGET s
   set_tests_properties(systems.frintrop_popout PROPERTIES TIMEOUT 300 LABELS systems)
 endif()
 
-# System 3, configs/frintrop_bilas.yaml end to end: two simulated scans (images and 5 foci per
-# scan), and a PCD recording of the first scan (configs/examples/sim_record_sick3d.yaml) read
-# back by the file backend giving the same foci.
+# System 3, configs/frintrop_bilas.yaml end to end: two simulated scans (images, 5 foci and
+# their classes per scan), and a PCD recording of the first scan
+# (configs/examples/sim_record_sick3d.yaml) read back by the file backend giving the same foci.
 if(TARGET saccade AND TARGET saccade_drivers AND TARGET saccade_laser AND TARGET saccade_io
-   AND TARGET saccade_io_pcl)
+   AND TARGET saccade_io_pcl AND TARGET saccade_features AND TARGET saccade_classify)
   add_test(NAME systems.frintrop_bilas_run
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/frintrop_bilas_run_test.py
                    $<TARGET_FILE:saccade> ${CMAKE_SOURCE_DIR}/configs/frintrop_bilas.yaml
@@ -71,4 +71,18 @@ if(TARGET saccade AND TARGET saccade_drivers AND TARGET saccade_laser AND TARGET
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/frintrop_hitrate_eval.py
                    $<TARGET_FILE:saccade> ${CMAKE_CURRENT_BINARY_DIR}/frintrop_hitrate.md --quick)
   set_tests_properties(systems.frintrop_hitrate PROPERTIES TIMEOUT 300 LABELS systems)
+endif()
+
+# System 3, §6: the focus-region classifier (configs/models/bilas_objects.txt) on held-out
+# simulated scans (8 scans of three sets here; the full evaluation is the command in
+# docs/systems.md): accuracy against the truth, confusion, precision and recall, and the share
+# of the scan classified; fails when the accuracy falls below 0.45 (documented: 0.53 on these
+# scans, 0.56 on the full set).
+if(TARGET saccade AND TARGET saccade_drivers AND TARGET saccade_laser AND TARGET saccade_io
+   AND TARGET saccade_features AND TARGET saccade_classify)
+  add_test(NAME systems.frintrop_bilas_classify
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/frintrop_bilas_classify_eval.py
+                   $<TARGET_FILE:saccade> ${CMAKE_CURRENT_BINARY_DIR}/frintrop_bilas_classify.md
+                   --quick)
+  set_tests_properties(systems.frintrop_bilas_classify PROPERTIES TIMEOUT 300 LABELS systems)
 endif()

@@ -17,7 +17,8 @@ people): chair, person, other (every other truth object: desks, tables, doors, s
 sofas, shelves, ...) and background.
 
 The patches are written as a folder per class, for `saccade train --images`:
-    OUT/depth/<class>/<set>_<scan>_<n>.png  and  OUT/reflectance/<class>/<set>_<scan>_<n>.png
+    OUT/depth/<class>/<set>_<scan>_<source><n>.png  and  the same under OUT/reflectance/
+(source t: a truth box, f: a focus region, r: a random background box)
 The file name's group (up to the first '_') is the scan set, so `--group-delimiter _` holds
 out whole scan sets (one pose or one stretch of a tour), never a neighbour of a training scan.
 
@@ -27,10 +28,13 @@ default one, with a visitor standing in the room. EVAL_SETS (the default office 
 office poses and the rearranged apartment) are disjoint from them and are what
 frintrop_bilas_classify_eval.py measures on.
 
-usage: frintrop_bilas_dataset.py SACCADE OUT [--quick]
+usage: frintrop_bilas_dataset.py SACCADE OUT [--quick] [--margin M]
   --quick: the first three training sets only (a smoke run)
+  --margin: the context margin of the patches (default: the config's haar `margin`)
 """
+import argparse
 import json
+import math
 import os
 import random
 import shutil
@@ -114,7 +118,7 @@ def scan_sets(kind, folder):
     return sets
 
 
-def recording_config(out_path, keep_classifier, model=None):
+def recording_config(out_path, keep_classifier, model=None, margin=None):
     """configs/frintrop_bilas.yaml with its writers replaced by the plain images, the truth,
     the foci (and, with keep_classifier, the recognized objects) as files."""
     with open(CONFIG) as f:
@@ -127,8 +131,11 @@ def recording_config(out_path, keep_classifier, model=None):
         elif plugin in ("saccade.features.haar", "saccade.classify.adaboost"):
             if not keep_classifier:
                 del nodes[name]
-            elif model and nodes[name].get("params", {}).get("model"):
-                nodes[name]["params"]["model"] = model
+            elif plugin == "saccade.features.haar" and margin is not None:
+                nodes[name].setdefault("params", {})["margin"] = margin
+            if name in nodes and nodes[name].get("params", {}).get("model"):
+                params = nodes[name]["params"]
+                params["model"] = model or os.path.join(os.path.dirname(CONFIG), params["model"])
     base = os.path.dirname(CONFIG)
     scene = nodes["scanner"]["params"].get("scene")
     if scene and not os.path.isabs(scene):
@@ -196,10 +203,10 @@ def overlaps(a, b):
     return a[0] < b[0] + b[2] and b[0] < a[0] + a[2] and a[1] < b[1] + b[3] and b[1] < a[1] + a[3]
 
 
-def record(saccade, sets, folder, keep_classifier=False, model=None):
+def record(saccade, sets, folder, keep_classifier=False, model=None, margin=None):
     """Runs the config on every set; returns [(group, scan index, folder of the run)]."""
     os.makedirs(folder, exist_ok=True)
-    config = recording_config(os.path.join(folder, "record.yaml"), keep_classifier, model)
+    config = recording_config(os.path.join(folder, "record.yaml"), keep_classifier, model, margin)
     runs = []
     for group, scene, start, end, seed in sets:
         out = os.path.join(folder, group)
@@ -211,14 +218,25 @@ def record(saccade, sets, folder, keep_classifier=False, model=None):
     return runs
 
 
-def crop(image, box):
+def config_margin():
+    """The `margin` of the config's saccade.features.haar node: the patches are cut with it."""
+    with open(CONFIG) as f:
+        nodes = yaml.safe_load(f)["nodes"]
+    haar = [n for n in nodes.values() if n["plugin"] == "saccade.features.haar"]
+    return float(haar[0].get("params", {}).get("margin", 0.0)) if haar else 0.0
+
+
+def crop(image, box, margin):
+    """The box grown by margin and clipped, as saccade.features.haar cuts a region."""
     h, w = image.shape[:2]
-    x0, y0 = max(0, int(round(box[0]))), max(0, int(round(box[1])))
-    x1, y1 = min(w, int(round(box[0] + box[2]))), min(h, int(round(box[1] + box[3])))
+    dx, dy = margin * box[2], margin * box[3]
+    x0, y0 = max(0, math.floor(box[0] - dx)), max(0, math.floor(box[1] - dy))
+    x1 = min(w, math.ceil(box[0] + box[2] + dx))
+    y1 = min(h, math.ceil(box[1] + box[3] + dy))
     return image[y0:y1, x0:x1] if x1 > x0 and y1 > y0 else None
 
 
-def write_patches(runs, out, rng):
+def write_patches(runs, out, rng, margin):
     counts = {c: 0 for c in CLASSES}
     for mode in ("depth", "reflectance"):
         for c in CLASSES:
@@ -231,10 +249,10 @@ def write_patches(runs, out, rng):
                                     cv2.IMREAD_GRAYSCALE) for m in ("depth", "reflectance")}
             h, w = images["depth"].shape
             objects = truth_objects(truth)
-            samples = [(cls, box) for cls, box, vis in objects
+            samples = [(cls, box, "t") for cls, box, vis in objects
                        if box[2] >= MIN_TRUTH_SIDE and box[3] >= MIN_TRUTH_SIDE
                        and vis >= MIN_VISIBILITY]
-            samples += [(focus_class(f, objects), f["box"]) for f in scan_foci]
+            samples += [(focus_class(f, objects), f["box"], "f") for f in scan_foci]
             sizes = [(f["box"][2], f["box"][3]) for f in scan_foci] or [(20.0, 20.0)]
             for _ in range(RANDOM_BACKGROUND):
                 for _attempt in range(50):
@@ -242,29 +260,33 @@ def write_patches(runs, out, rng):
                     bw, bh = max(bw, 8.0), max(bh, 8.0)
                     box = [rng.uniform(0, w - bw), rng.uniform(0, h - bh), bw, bh]
                     if not any(overlaps(box, b) for _, b, _ in objects):
-                        samples.append(("background", box))
+                        samples.append(("background", box, "r"))
                         break
-            for n, (cls, box) in enumerate(samples):
-                patches = {m: crop(img, box) for m, img in images.items()}
+            for n, (cls, box, source) in enumerate(samples):
+                patches = {m: crop(img, box, margin) for m, img in images.items()}
                 if any(p is None for p in patches.values()):
                     continue
                 for m, p in patches.items():
-                    cv2.imwrite(os.path.join(out, m, cls, f"{group}_{k:03}_{n:02}.png"), p)
+                    cv2.imwrite(os.path.join(out, m, cls, f"{group}_{k:03}_{source}{n:02}.png"), p)
                 counts[cls] += 1
     return counts
 
 
 def main():
-    args = [a for a in sys.argv[1:] if a != "--quick"]
-    if len(args) != 2:
-        sys.exit(__doc__.strip().splitlines()[-2])
-    saccade, out = args[0], os.path.abspath(args[1])
+    p = argparse.ArgumentParser(description=__doc__.strip().splitlines()[0])
+    p.add_argument("saccade")
+    p.add_argument("out")
+    p.add_argument("--quick", action="store_true")
+    p.add_argument("--margin", type=float, help="instead of the config's haar margin")
+    args = p.parse_args()
+    saccade, out = args.saccade, os.path.abspath(args.out)
+    margin = config_margin() if args.margin is None else args.margin
     shutil.rmtree(out, ignore_errors=True)
     sets = scan_sets("train", os.path.join(out, "scenes"))
-    if "--quick" in sys.argv:
+    if args.quick:
         sets = sets[:3]
     runs = record(saccade, sets, os.path.join(out, "runs"))
-    counts = write_patches(runs, os.path.join(out, "patches"), random.Random(6))
+    counts = write_patches(runs, os.path.join(out, "patches"), random.Random(6), margin)
     print("patches per class: " + ", ".join(f"{c} {n}" for c, n in counts.items()))
     print(f"written to {os.path.join(out, 'patches')}/depth and .../reflectance")
     return 0

@@ -9,6 +9,10 @@ corridor and on a PCD recording of the same scan.
    the config run on it with `--set scanner.backend=file --set scanner.pcd=...` gives the same
    foci as the simulation's first scan (the PCD holds the same points; range = |x, y, z| to
    float precision): same order, peaks within 1 scan pixel, saliency within 1e-3.
+In both, the recognized objects (frintrop_bilas_objects.jsonl, the classifier stage of §6): per
+scan one record holding the foci in the same order and with the same boxes, each labelled with
+one of the model's classes (configs/models/bilas_objects.txt) and scored with a margin in
+[-1, 1], and the labelled reflectance image recognized_k.png.
 
 usage: frintrop_bilas_run_test.py SACCADE CONFIG RECORDER WORKDIR
 """
@@ -19,6 +23,8 @@ import subprocess
 import sys
 
 import cv2
+
+CLASSES = {"background", "chair", "other", "person"}  # the classes of bilas_objects.txt
 
 failures = []
 
@@ -51,11 +57,23 @@ def check_outputs(out, scans, what):
         inside = all(f["box"][0] >= 0 and f["box"][1] >= 0 and f["box"][0] + f["box"][2] <= 361.01
                      and f["box"][1] + f["box"][3] <= 210.01 for f in foci)
         check(inside, f"{what}, scan {k}: every box inside the 361 x 210 scan")
-        for view in ("depth", "reflectance", "saliency"):
+        for view in ("depth", "reflectance", "saliency", "recognized"):
             path = os.path.join(out, "frintrop_bilas", f"{view}_{k:03}.png")
             img = cv2.imread(path)
             check(img is not None and img.shape == (210, 361, 3),
                   f"{what}, scan {k}: {view}_{k:03}.png is a 361 x 210 color image")
+    with open(os.path.join(out, "frintrop_bilas_objects.jsonl")) as f:
+        recognized = [json.loads(line)["objects"] for line in f if line.strip()]
+    check(len(recognized) == scans, f"{what}: {scans} recognized-object records (got "
+          f"{len(recognized)})")
+    for k, (foci, objects) in enumerate(zip(records, recognized)):
+        check([o["box"] for o in objects] == [f["box"] for f in foci],
+              f"{what}, scan {k}: the recognized objects are the foci, in order")
+        labels = [o["label"] for o in objects]
+        check(all(label in CLASSES for label in labels),
+              f"{what}, scan {k}: every focus labelled with a class of the model {labels}")
+        check(all(-1.0 <= o["score"] <= 1.0 for o in objects),
+              f"{what}, scan {k}: every score a margin in [-1, 1]")
     return records
 
 
@@ -85,6 +103,12 @@ def main():
             and abs(x["attributes"]["peak_y"] - y["attributes"]["peak_y"]) <= 1
             and abs(x["score"] - y["score"]) <= 1e-3 for x, y in zip(a, b))
         check(same, "the PCD of the first scan gives the simulation's foci")
+        with open(os.path.join(sim, "frintrop_bilas_objects.jsonl")) as f:
+            sim_labels = [o["label"] for o in json.loads(f.readline())["objects"]]
+        with open(os.path.join(replay, "frintrop_bilas_objects.jsonl")) as f:
+            pcd_labels = [o["label"] for o in json.loads(f.readline())["objects"]]
+        check(sim_labels == pcd_labels,
+              f"the PCD of the first scan gives the simulation's classes {sim_labels}")
     if failures:
         print(f"\n{len(failures)} check(s) failed")
         return 1
