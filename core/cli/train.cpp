@@ -516,6 +516,20 @@ class ProgressLine {
 
 constexpr int kNoPrediction = -1;
 
+// A first output that is a vector whose element names are none of the classes predicts no
+// class: the node is unsupervised (e.g. a projection) and is trained for its model only.
+bool names_no_class(const host::PacketRef& p, const std::vector<std::string>& classes) {
+  const saccade_vector_t* v = p ? p.vector() : nullptr;
+  if (!v || !v->names || v->count == 0) return false;
+  for (uint32_t k = 0; k < v->count; ++k) {
+    const char* name = v->names + size_t(k) * SACCADE_NAME_SIZE;
+    if (std::find(classes.begin(), classes.end(),
+                  std::string(name, strnlen(name, SACCADE_NAME_SIZE))) != classes.end())
+      return false;
+  }
+  return true;
+}
+
 // Reads the class predicted by the node's first output (the convention of saccade.ext.train/1).
 int predicted_class(const host::PacketRef& p, const std::vector<std::string>& classes,
                     const std::string& who, const std::string& port) {
@@ -802,6 +816,9 @@ void run_train(const TrainOptions& o) {
     ProgressLine line("samples", o.quiet || split.train.size() * size_t(o.passes) < 200);
     std::mt19937_64 rng(o.seed + 1);
     std::vector<size_t> order = split.train;
+    // A node that learns in fit gets the samples in file order, as a reference tool reading the
+    // same file does (libsvm's solver depends on the order).
+    if (!incremental) std::sort(order.begin(), order.end());
     const size_t total = order.size() * size_t(o.passes);
     size_t done = 0;
     for (int pass = 0; pass < o.passes; ++pass) {
@@ -842,6 +859,7 @@ void run_train(const TrainOptions& o) {
   std::vector<std::vector<uint64_t>> confusion(k_count, std::vector<uint64_t>(k_count + 1, 0));
   uint64_t correct = 0, unpredicted = 0;
   std::vector<int> predictions;  // per measured sample
+  bool unsupervised = false;
   {
     ProgressLine line(on_heldout ? "held-out" : "evaluation", o.quiet || measured.size() < 200);
     size_t done = 0;
@@ -854,6 +872,10 @@ void run_train(const TrainOptions& o) {
         r = evaluated->process(in, int64_t(done) * 1000000);
       } catch (const host::NodeError& e) {
         throw Error(s.origin + ": " + e.what());
+      }
+      if (done == 0 && !r.outputs.empty() && names_no_class(r.outputs[0], data.classes)) {
+        unsupervised = true;
+        break;
       }
       const int pred = predicted_class(r.outputs.empty() ? host::PacketRef() : r.outputs[0],
                                        data.classes, who, target_outputs[0]->name);
@@ -892,11 +914,17 @@ void run_train(const TrainOptions& o) {
     out << "  (use it with " << (o.config.empty() ? "--param " : "--set " + target.name + ".")
         << model_param << "=" << o.model << ")";
   out << "\n";
-  out << (on_heldout ? "held-out accuracy: " : "training-set accuracy (nothing held out): ")
-      << std::fixed << std::setprecision(4) << accuracy << " (" << correct << " of "
-      << measured.size() << ")\n";
-  out << "confusion matrix (rows: true class, columns: predicted class):\n"
-      << confusion_text(data.classes, confusion, unpredicted > 0);
+  if (unsupervised) {
+    out << "no accuracy: the first output '" << target_outputs[0]->name
+        << "' names no class, so the node is unsupervised (labels unused); its model is the "
+           "result\n";
+  } else {
+    out << (on_heldout ? "held-out accuracy: " : "training-set accuracy (nothing held out): ")
+        << std::fixed << std::setprecision(4) << accuracy << " (" << correct << " of "
+        << measured.size() << ")\n";
+    out << "confusion matrix (rows: true class, columns: predicted class):\n"
+        << confusion_text(data.classes, confusion, unpredicted > 0);
+  }
   std::cout << out.str();
   std::cout.flush();
 
@@ -909,10 +937,10 @@ void run_train(const TrainOptions& o) {
     j["train_samples"] = split.train.size();
     j["heldout_samples"] = split.heldout.size();
     j["split"] = split.description;
-    j["evaluated_on"] = on_heldout ? "heldout" : "training";
-    j["accuracy"] = accuracy;
+    j["evaluated_on"] = unsupervised ? "none" : on_heldout ? "heldout" : "training";
+    j["accuracy"] = unsupervised ? nlohmann::json(nullptr) : nlohmann::json(accuracy);
     j["correct"] = correct;
-    j["evaluated"] = measured.size();
+    j["evaluated"] = predictions.size();
     nlohmann::json rows = nlohmann::json::array();
     for (size_t k = 0; k < k_count; ++k)
       rows.push_back(std::vector<uint64_t>(confusion[k].begin(), confusion[k].begin() + long(k_count)));
@@ -922,7 +950,7 @@ void run_train(const TrainOptions& o) {
     j["unpredicted"] = none;
     j["model"] = o.model;
     nlohmann::json results = nlohmann::json::array();
-    for (size_t n = 0; n < measured.size(); ++n) {
+    for (size_t n = 0; n < predictions.size(); ++n) {
       const Sample& x = data.samples[measured[n]];
       results.push_back({{"sample", x.origin},
                          {"true", data.classes[x.label]},

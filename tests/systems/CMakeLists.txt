@@ -86,3 +86,14 @@ if(TARGET saccade AND TARGET saccade_drivers AND TARGET saccade_laser AND TARGET
                    --quick)
   set_tests_properties(systems.frintrop_bilas_classify PROPERTIES TIMEOUT 300 LABELS systems)
 endif()
+
+# System 2 (Aguirre et al.): libsvm parity of saccade.classify.svm. A generated libsvm data set
+# trained by svm-train and by `saccade train` (four kernels, and -b 1): identical model files,
+# the held-out rows predicted by `saccade node` exactly as svm-predict predicts them, and
+# svm-train's model loaded unchanged predicting the same (Debian libsvm-tools).
+if(TARGET saccade AND TARGET saccade_classify)
+  add_test(NAME systems.libsvm_parity
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/libsvm_parity_test.py
+                   $<TARGET_FILE:saccade> ${CMAKE_CURRENT_BINARY_DIR}/libsvm_parity)
+  set_tests_properties(systems.libsvm_parity PROPERTIES TIMEOUT 300 LABELS systems)
+endif()
