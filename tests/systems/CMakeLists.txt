@@ -97,3 +97,13 @@ if(TARGET saccade AND TARGET saccade_classify)
                    $<TARGET_FILE:saccade> ${CMAKE_CURRENT_BINARY_DIR}/libsvm_parity)
   set_tests_properties(systems.libsvm_parity PROPERTIES TIMEOUT 300 LABELS systems)
 endif()
+
+# System 2, §3.1: PCA + SVM head pose trained by the two `saccade train` commands of docs/cli.md
+# from a folder of generated heads (A/, B/, C/) split by person: the held-out predictions, the
+# accuracy and the confusion matrix are scikit-learn's PCA(50) + SVC fitted on the same people.
+if(TARGET saccade AND TARGET saccade_classify AND TARGET saccade_io)
+  add_test(NAME systems.head_pose_training
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/libsvm_parity_headpose_test.py
+                   $<TARGET_FILE:saccade> ${CMAKE_CURRENT_BINARY_DIR}/head_pose_training)
+  set_tests_properties(systems.head_pose_training PROPERTIES TIMEOUT 300 LABELS systems)
+endif()
