@@ -27,15 +27,21 @@
 // about C — the units of the center-surround maps.
 // Filtering: with a circular envelope every kernel is a sum of separable ones (0°, 90°:
 // g(x)·g(y)c(y) and its transpose; 45°, 135°: cos(a(x ± y)) = c(x)c(y) ∓ s(x)s(y)), so each
-// scale costs four cv::sepFilter2D passes of 2 × 11 taps (eight for energy) and one box sum
-// for the mean instead of four 121-tap cv::filter2D passes: about a fifth of the work, same
-// result (correlation, borders reflected without repeating the edge).
+// scale costs four separable passes of 2 × 11 taps (eight for energy) and one box sum for the
+// mean instead of four 121-tap 2-D passes: about a fifth of the work (correlation, borders
+// reflected without repeating the edge, as OpenCV's BORDER_REFLECT_101). The passes share
+// their horizontal halves (four row filters feed the four even responses and the box sum) and
+// run by hand over buffers kept between calls: on the 91 × 53 and smaller scales,
+// cv::sepFilter2D's set-up per call (a filter engine and its buffers, allocated every call)
+// cost more than the filtering itself.
 //
 //   orientation:
 //     plugin: saccade.saliency.gabor_orientation
 //     inputs: { image: depth_image.image }
 //     params: { scales: [2, 3, 4], wavelength: 6, sigma: 2.5 }
 #include "pyramid.hpp"
+
+#include <opencv2/core/hal/intrin.hpp>
 
 #include <array>
 #include <cmath>
@@ -48,6 +54,41 @@ namespace {
 
 constexpr std::array<int, 4> kAngles = {0, 45, 90, 135};
 constexpr std::array<const char*, 4> kPorts = {"o0", "o45", "o90", "o135"};
+
+// dst[x] = Σ_i k[i] · src[x + i] for x in [0, n): one row of a correlation along x, src
+// already padded by the kernel's radius on both sides.
+void correlate_row(const float* src, const float* k, int taps, float* dst, int n) {
+  int x = 0;
+#if CV_SIMD128
+  for (; x + 4 <= n; x += 4) {
+    cv::v_float32x4 acc = cv::v_setzero_f32();
+    for (int i = 0; i < taps; ++i) acc += cv::v_setall_f32(k[i]) * cv::v_load(src + x + i);
+    cv::v_store(dst + x, acc);
+  }
+#endif
+  for (; x < n; ++x) {
+    float acc = 0;
+    for (int i = 0; i < taps; ++i) acc += k[i] * src[x + i];
+    dst[x] = acc;
+  }
+}
+
+// dst[x] = Σ_i k[i] · rows[i][x] for x in [0, n): one output row of a correlation along y.
+void correlate_column(const float* const* rows, const float* k, int taps, float* dst, int n) {
+  int x = 0;
+#if CV_SIMD128
+  for (; x + 4 <= n; x += 4) {
+    cv::v_float32x4 acc = cv::v_setzero_f32();
+    for (int i = 0; i < taps; ++i) acc += cv::v_setall_f32(k[i]) * cv::v_load(rows[i] + x);
+    cv::v_store(dst + x, acc);
+  }
+#endif
+  for (; x < n; ++x) {
+    float acc = 0;
+    for (int i = 0; i < taps; ++i) acc += k[i] * rows[i][x];
+    dst[x] = acc;
+  }
+}
 
 class GaborOrientation : public Node {
  public:
@@ -106,6 +147,7 @@ class GaborOrientation : public Node {
     const int r = size_ / 2;
     const double k = 2 * CV_PI / lambda, kd = k / std::sqrt(2.0);
     for (auto* m : {&g_, &gc_, &gs_, &gcd_, &gsd_}) m->create(size_, 1, CV_32F);
+    ones_ = cv::Mat::ones(size_, 1, CV_32F);
     for (int i = 0; i < size_; ++i) {
       const double t = i - r, e = std::exp(-t * t / (2 * sigma * sigma));
       g_.at<float>(i) = float(e);
@@ -141,9 +183,10 @@ class GaborOrientation : public Node {
       t.setTo(0);
     }
     for (int scale : scales_) {
-      filter_scale(levels_[scale]);
+      Buffers& b = per_scale_[size_t(scale)];
+      filter_scale(levels_[scale], b);
       for (size_t a = 0; a < 4; ++a)
-        upsampler_.add(response_[a], scale - scales_.front(), total_[a]);
+        upsampler_.add(b.response[a], scale - scales_.front(), total_[a]);
     }
     const double mean = 1.0 / double(scales_.size());
     for (size_t a = 0; a < 4; ++a) {
@@ -155,37 +198,81 @@ class GaborOrientation : public Node {
   }
 
  private:
-  // response_[a] = the rectified response of orientation a on `level`.
-  void filter_scale(const cv::Mat& level) {
-    const cv::Point centre(-1, -1);
-    const int border = cv::BORDER_REFLECT_101;
-    auto sep = [&](const cv::Mat& along_x, const cv::Mat& along_y, cv::Mat& out) {
-      cv::sepFilter2D(level, out, CV_32F, along_x, along_y, centre, 0, border);
-    };
-    cv::boxFilter(level, box_, CV_32F, cv::Size(size_, size_), centre, false, border);
-    sep(g_, gc_, even_[0]);     // 0°: carrier along y
-    sep(gc_, g_, even_[2]);     // 90°: carrier along x
-    sep(gcd_, gcd_, cc_);
-    sep(gsd_, gsd_, ss_);
-    cv::subtract(cc_, ss_, even_[1]);
-    cv::add(cc_, ss_, even_[3]);
+  // Row filters (along x): the factors every response starts with, and the box sum's.
+  enum Row { kG, kGc, kGcd, kGsd, kOnes, kGs, kRows };
+  // A column filter (along y) of a row-filtered level: row filter, column filter, output.
+  struct Pass {
+    Row row;
+    const cv::Mat* along_y;
+    cv::Mat* out;
+  };
+
+  // Buffers of one scale, kept between calls (a scale's sizes do not change while the input's
+  // do not, so nothing is reallocated).
+  struct Buffers {
+    std::array<cv::Mat, 6> row_pass;  // the row-filtered level, one per row filter
+    std::array<cv::Mat, 4> even, odd, response;
+    cv::Mat box, cc, ss, sc, cs, padded;
+    std::vector<int> column_of, row_of;  // padded column / row -> column / row of the level
+  };
+
+  // b.response[a] = the rectified response of orientation a on `level`.
+  void filter_scale(const cv::Mat& level, Buffers& b) {
+    const int w = level.cols, h = level.rows, r = size_ / 2;
+    const std::array<const cv::Mat*, kRows> along_x = {&g_, &gc_, &gcd_, &gsd_, &ones_, &gs_};
+    const int rows_used = energy_ ? kRows : kGs;
+    b.padded.create(1, w + 2 * r, CV_32FC1);
+    float* pad = b.padded.ptr<float>();
+    b.column_of.resize(size_t(w + 2 * r));
+    for (int j = 0; j < w + 2 * r; ++j)
+      b.column_of[size_t(j)] = cv::borderInterpolate(j - r, w, cv::BORDER_REFLECT_101);
+    for (int k = 0; k < rows_used; ++k) b.row_pass[size_t(k)].create(h, w, CV_32FC1);
+    for (int y = 0; y < h; ++y) {
+      const float* src = level.ptr<float>(y);
+      for (int j = 0; j < w + 2 * r; ++j) pad[j] = src[b.column_of[size_t(j)]];
+      for (int k = 0; k < rows_used; ++k)
+        correlate_row(pad, along_x[size_t(k)]->ptr<float>(), size_,
+                      b.row_pass[size_t(k)].ptr<float>(y), w);
+    }
+    std::vector<Pass>& passes = passes_;
+    passes.assign({{kG, &gc_, &b.even[0]},      // 0°: carrier along y
+                   {kGc, &g_, &b.even[2]},      // 90°: carrier along x
+                   {kGcd, &gcd_, &b.cc},        // c(x)c(y)
+                   {kGsd, &gsd_, &b.ss},        // s(x)s(y)
+                   {kOnes, &ones_, &b.box}});   // the box sum, for the kernels' means
+    if (energy_)
+      passes.insert(passes.end(), {{kG, &gs_, &b.odd[0]},
+                                   {kGs, &g_, &b.odd[2]},
+                                   {kGsd, &gcd_, &b.sc},    // s(x)c(y)
+                                   {kGcd, &gsd_, &b.cs}});  // c(x)s(y)
+    std::vector<const float*>& rows = row_ptrs_;
+    rows.resize(size_t(size_));
+    b.row_of.resize(size_t(h + 2 * r));
+    for (int j = 0; j < h + 2 * r; ++j)
+      b.row_of[size_t(j)] = cv::borderInterpolate(j - r, h, cv::BORDER_REFLECT_101);
+    for (const Pass& p : passes) {
+      p.out->create(h, w, CV_32FC1);
+      const cv::Mat& in = b.row_pass[size_t(p.row)];
+      for (int y = 0; y < h; ++y) {
+        for (int i = 0; i < size_; ++i) rows[size_t(i)] = in.ptr<float>(b.row_of[size_t(y + i)]);
+        correlate_column(rows.data(), p.along_y->ptr<float>(), size_, p.out->ptr<float>(y), w);
+      }
+    }
+    cv::subtract(b.cc, b.ss, b.even[1]);
+    cv::add(b.cc, b.ss, b.even[3]);
     for (size_t a = 0; a < 4; ++a)  // remove the mean, apply the gain
-      cv::scaleAdd(box_, -mean_[a], even_[a], even_[a]);
+      cv::scaleAdd(b.box, -mean_[a], b.even[a], b.even[a]);
     if (energy_) {
-      sep(g_, gs_, odd_[0]);
-      sep(gs_, g_, odd_[2]);
-      sep(gsd_, gcd_, cc_);  // s(x)c(y)
-      sep(gcd_, gsd_, ss_);  // c(x)s(y)
-      cv::add(cc_, ss_, odd_[1]);       // sin(a(x + y))
-      cv::subtract(cc_, ss_, odd_[3]);  // sin(a(x − y))
+      cv::add(b.sc, b.cs, b.odd[1]);       // sin(a(x + y))
+      cv::subtract(b.sc, b.cs, b.odd[3]);  // sin(a(x − y))
       for (size_t a = 0; a < 4; ++a) {
-        cv::magnitude(even_[a], odd_[a], response_[a]);
-        response_[a].convertTo(response_[a], CV_32F, gain_[a]);
+        cv::magnitude(b.even[a], b.odd[a], b.response[a]);
+        b.response[a].convertTo(b.response[a], CV_32F, gain_[a]);
       }
     } else {
       for (size_t a = 0; a < 4; ++a) {
-        cv::absdiff(even_[a], cv::Scalar::all(0), response_[a]);
-        response_[a].convertTo(response_[a], CV_32F, gain_[a]);
+        cv::absdiff(b.even[a], cv::Scalar::all(0), b.response[a]);
+        b.response[a].convertTo(b.response[a], CV_32F, gain_[a]);
       }
     }
   }
@@ -193,12 +280,14 @@ class GaborOrientation : public Node {
   std::vector<int> scales_;
   bool energy_;
   int size_;
-  cv::Mat g_, gc_, gs_, gcd_, gsd_;  // 1-D kernel factors (size_ × 1)
+  cv::Mat g_, gc_, gs_, gcd_, gsd_, ones_;  // 1-D kernel factors (size_ × 1)
   std::array<float, 4> mean_{}, gain_{};
   pyramid::Gaussian levels_;
-  std::array<cv::Mat, 4> even_, odd_, response_, total_;
+  std::array<cv::Mat, 4> total_;
   pyramid::Upsampler upsampler_;
-  cv::Mat box_, cc_, ss_;  // reused between calls
+  std::array<Buffers, pyramid::kMaxLevel + 1> per_scale_;
+  std::vector<const float*> row_ptrs_;
+  std::vector<Pass> passes_;
 };
 
 }  // namespace

@@ -84,13 +84,14 @@ class Gaussian {
 // replicated. Written by hand: cv::resize assumes pixel-area centres ((x + 0.5) / 2ⁿ − 0.5,
 // which would shift a scale-4 map by 1.5 px at scale 2) and cv::warpAffine, which can take
 // this grid, costs about 30 µs per 91 × 53 map. Bilinear interpolation on a dyadic grid is n
-// steps of 2× (midpoints), each to the next scale's size; buffers are kept between calls.
+// steps of 2× (midpoints), each to the next scale's size; buffers are kept between calls, one
+// per step (the step to k scales above acc always has the same size), so none is reallocated.
 class Upsampler {
  public:
   void add(const cv::Mat& map, int octaves, cv::Mat& acc) {
     const cv::Mat* src = &map;
     for (int step = octaves; step >= 1; --step) {
-      cv::Mat& dst = step == 1 ? last_ : steps_[size_t(step % 2)];
+      cv::Mat& dst = steps_[size_t(step - 1)];
       double_size(*src, dst, Gaussian::size_at(acc.cols, acc.rows, step - 1));
       src = &dst;
     }
@@ -114,8 +115,8 @@ class Upsampler {
     }
   }
 
-  std::array<cv::Mat, 2> steps_;
-  cv::Mat last_, row_;
+  std::array<cv::Mat, kMaxLevel> steps_;  // steps_[k]: the map at k scales above acc
+  cv::Mat row_;
 };
 
 }  // namespace saccade::saliency::pyramid
