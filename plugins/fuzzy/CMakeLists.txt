@@ -11,7 +11,7 @@ if(BUILD_TESTING)
   find_program(FUZZYLITE_CLI fuzzylite)
   add_executable(saccade_fuzzy_tests ${CMAKE_SOURCE_DIR}/tests/doctest_main.cpp
     engine_test.cpp)
-  target_link_libraries(saccade_fuzzy_tests PRIVATE saccade_test_harness)
+  target_link_libraries(saccade_fuzzy_tests PRIVATE saccade_test_harness Threads::Threads)
   add_dependencies(saccade_fuzzy_tests saccade_fuzzy)
   target_compile_definitions(saccade_fuzzy_tests PRIVATE
     SACCADE_TEST_PLUGIN="$<TARGET_FILE:saccade_fuzzy>"

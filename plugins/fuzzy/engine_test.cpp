@@ -6,6 +6,7 @@
 #include <saccade/test/harness.hpp>
 
 #include <sstream>
+#include <thread>
 
 using namespace saccade::test;
 
@@ -467,4 +468,38 @@ TEST_CASE("fuzzy engine: bad params, bad files and bad inputs are refused with a
                "input 'objects': object 0 already has 8 attributes, no room for 'Interest'");
   // The node stays usable after an error.
   CHECK(interest(h, *node, 1.0f, 0, 1) == doctest::Approx(0.9).epsilon(1e-6));
+}
+
+TEST_CASE("fuzzy engine: instances run concurrently on several threads give the serial results") {
+  // The validator cannot create this node without a rule base, so its threading check is here:
+  // each instance owns its fuzzylite engine.
+  const auto points = grid();
+  constexpr int kThreads = 4;
+  std::vector<std::unique_ptr<Harness>> harnesses;
+  std::vector<std::unique_ptr<NodeInstance>> nodes;
+  std::vector<std::vector<PacketRef>> inputs(kThreads);
+  for (int t = 0; t < kThreads; ++t) {
+    harnesses.push_back(std::make_unique<Harness>());
+    nodes.push_back(harnesses.back()->make(kId, interest_params()));
+    for (const auto& p : points) inputs[t].push_back(harnesses.back()->vector({p[0], p[1], p[2]}));
+  }
+  std::vector<std::vector<float>> results(kThreads);
+  std::vector<std::thread> threads;
+  for (int t = 0; t < kThreads; ++t)
+    threads.emplace_back([&, t] {
+      for (const PacketRef& in : inputs[t]) {
+        auto r = nodes[t]->process({{}, {in}}, 0);
+        const saccade_vector_t* v = r.status == SACCADE_OK && r.outputs.size() == 2 && r.outputs[1]
+                                        ? r.outputs[1].vector()
+                                        : nullptr;
+        results[t].push_back(v && v->count == 1 ? v->data[0] : -1.0f);
+      }
+    });
+  for (auto& thread : threads) thread.join();
+  Harness h;
+  auto serial = h.make(kId, interest_params());
+  for (size_t k = 0; k < points.size(); ++k) {
+    const float expected = interest(h, *serial, points[k][0], points[k][1], points[k][2]);
+    for (int t = 0; t < kThreads; ++t) REQUIRE(results[t][k] == expected);
+  }
 }
