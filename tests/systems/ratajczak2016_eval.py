@@ -250,8 +250,18 @@ def aggregate(frames):
     defined = (sum(f[0] for f in with_det) / len(with_det) if with_det else float("nan"),
                sum(f[1] for f in with_truth) / len(with_truth) if with_truth else float("nan"),
                sum(f[2] for f in either) / len(either) if either else float("nan"))
+    # Where the means come from: counted frames with both boxes and a person (hits), with a
+    # person and no box (misses), with boxes and nobody (false alarms); P, R, F over the hits.
+    hits = [f for f in frames if f[4] > 0 and f[5] > 0]
+    composition = {
+        "hits": len(hits),
+        "misses": sum(1 for f in frames if f[4] <= 0 and f[5] > 0),
+        "false_alarms": sum(1 for f in frames if f[4] > 0 and f[5] <= 0),
+        "on_hits": tuple(sum(f[i] for f in hits) / len(hits) if hits else float("nan")
+                         for i in range(3)),
+    }
     return {"macro": macro, "micro": micro, "defined": defined, "counted": n,
-            "frames": len(frames)}
+            "frames": len(frames), "composition": composition}
 
 
 def pct(x):
@@ -458,6 +468,20 @@ def table_markdown(results, detections, frames, seeds_of, quick):
         cells = [" / ".join(pct(x) for x in results[(label, kind)]["defined"])
                  for kind in ("yes", "no")]
         lines.append(f"| {label} | {cells[0]} | {cells[1]} |")
+    lines += ["", "Where the means come from: counted frames with boxes on a person in view "
+              "(hits), with a person and no box (misses: precision, recall and F 0), with boxes "
+              "and nobody in view (false alarms: 0); precision / recall / F (%) over the hits "
+              "alone:", "",
+              "| Stage | hits yes | misses yes | false alarms yes | P / R / F on hits yes | "
+              "hits no | misses no | false alarms no | P / R / F on hits no |",
+              "| --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+    for label, *_ in ROWS:
+        cells = []
+        for kind in ("yes", "no"):
+            c = results[(label, kind)]["composition"]
+            cells += [str(c["hits"]), str(c["misses"]), str(c["false_alarms"]),
+                      " / ".join(pct(x) for x in c["on_hits"])]
+        lines.append(f"| {label} | " + " | ".join(cells) + " |")
     lines += ["", "Per scene, full model (%), precision / recall / F, decision yes and no; "
               "frames with a person in view; detection rates of the decision's inputs in frames "
               "with / without a person in view:", "",
