@@ -197,10 +197,11 @@ class HeadCrop : public Node {
     const int radius = static_cast<int>(std::lround(search_ * 2 * start.a));
     const double grow = 1 + scale_step_;
     // Gradients over everything the candidates can touch (the largest ellipse at every offset).
-    const int x0 = std::max(0, static_cast<int>(std::floor(start.cx - radius - grow * start.a)) - 1);
-    const int y0 = std::max(0, static_cast<int>(std::floor(start.cy - radius - grow * start.b)) - 1);
-    const int x1 = std::min(gray_.cols, static_cast<int>(std::ceil(start.cx + radius + grow * start.a)) + 2);
-    const int y1 = std::min(gray_.rows, static_cast<int>(std::ceil(start.cy + radius + grow * start.b)) + 2);
+    const double reach_x = radius + grow * start.a, reach_y = radius + grow * start.b;
+    const int x0 = std::max(0, static_cast<int>(std::floor(start.cx - reach_x)) - 1);
+    const int y0 = std::max(0, static_cast<int>(std::floor(start.cy - reach_y)) - 1);
+    const int x1 = std::min(gray_.cols, static_cast<int>(std::ceil(start.cx + reach_x)) + 2);
+    const int y1 = std::min(gray_.rows, static_cast<int>(std::ceil(start.cy + reach_y)) + 2);
     if (x1 <= x0 || y1 <= y0) return start;
     roi_ = cv::Rect(x0, y0, x1 - x0, y1 - y0);
     cv::Sobel(gray_(roi_), gx_, CV_32F, 1, 0, 3);

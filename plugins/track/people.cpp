@@ -21,11 +21,11 @@
 //
 // Ports: in `detections` (objects: position x, y = floor position in m, z = height of the head
 //        top in m; box = the head region in image pixels, optional; attribute `face`), in `image`
-//        (optional; BGR8, RGB8 or GRAY8, the image the boxes refer to: histograms of bins³ or bins
-//        bins) → out `tracks`: the confirmed tracks, by id: id, label "person", score = L of this
-//        frame's assignment (0 when coasting), position = filtered x, y and the last z, box = the
-//        last assigned detection's, attributes vx, vy (m/s) and missed (frames since the last
-//        detection). Detections without a position are ignored.
+//        (optional; BGR8, RGB8 or GRAY8, the image the boxes refer to: histograms of bins³ bins
+//        for colour, bins for gray) → out `tracks`: the confirmed tracks, by id: id, label
+//        "person", score = L of this frame's assignment (0 when coasting), position = filtered
+//        x, y and the last z, box = the last assigned detection's, attributes vx, vy (m/s) and
+//        missed (frames since the last detection). Detections without a position are ignored.
 // Params:
 //   position_noise   float m 0.001..10 (default 0.1): measurement noise σ of a floor position
 //   acceleration     float m/s² 0.001..100 (default 2): white-noise acceleration σ (process noise)
@@ -389,7 +389,8 @@ class People : public Node {
       o.id = t.id;
       std::memcpy(o.label, "person", 7);
       o.score = t.likelihood;
-      o.flags = uint32_t(SACCADE_OBJECT_HAS_POSITION) | (t.has_box ? uint32_t(SACCADE_OBJECT_HAS_BOX) : 0u);
+      o.flags = uint32_t(SACCADE_OBJECT_HAS_POSITION);
+      if (t.has_box) o.flags |= uint32_t(SACCADE_OBJECT_HAS_BOX);
       o.position[0] = t.filter.statePost.at<float>(0);
       o.position[1] = t.filter.statePost.at<float>(1);
       o.position[2] = t.z;

@@ -37,7 +37,8 @@ cv::Mat draw(const std::vector<Person>& people) {
   cv::Mat image(240, 320, CV_8UC3, cv::Scalar(90, 110, 100));
   std::vector<const Person*> order;
   for (const Person& p : people) order.push_back(&p);
-  std::sort(order.begin(), order.end(), [](const Person* a, const Person* b) { return a->x > b->x; });
+  std::sort(order.begin(), order.end(),
+            [](const Person* a, const Person* b) { return a->x > b->x; });
   for (const Person* p : order) {
     const cv::Rect2f head = head_box(*p);
     const double s = kFocal / p->x;
@@ -50,7 +51,8 @@ cv::Mat draw(const std::vector<Person>& people) {
 }
 
 PacketRef detections(Harness& h, const std::vector<Person>& people) {
-  PacketRef packet = h.packets->objects(h.next_pool++, uint32_t(std::max<size_t>(people.size(), 1)));
+  PacketRef packet =
+      h.packets->objects(h.next_pool++, uint32_t(std::max<size_t>(people.size(), 1)));
   saccade_objects_t& list = *packet.objects();
   for (size_t k = 0; k < people.size(); ++k) {
     saccade_object_t& o = list.items[k];
@@ -127,9 +129,10 @@ std::map<int, int64_t> match(const std::vector<Person>& truth, const std::vector
   return m;
 }
 
-// Two people walk towards each other along y (A at x = 3.0 from y = -1.5, B at x = 3.1 from
-// y = +1.5, 0.25 m per frame), come within 0.3 m and turn back. The id that follows A at the end.
-int64_t id_of_a_after_meeting(double colour_weight) {
+// Two people walk towards each other along y (A at x = 3.0 from y = -1.4, B at x = 3.1 from
+// y = +1.4, 0.25 m per frame), come within 0.3 m and turn back. 1 if the id that follows A at the
+// end is not the one it had at the start, else 0.
+int a_switched_after_meeting(double colour_weight) {
   Harness h;
   auto node = h.make(kId, {{"colour_weight", std::to_string(colour_weight)},
                            {"acceleration", "20"}, {"confirm_hits", "2"}});
@@ -137,7 +140,7 @@ int64_t id_of_a_after_meeting(double colour_weight) {
   int64_t first_id_a = -1;
   std::vector<TrackOut> out;
   for (int k = 0; k <= 10; ++k) {
-    // Meeting at k = 5 (y = ∓0.25 + ... ), then back.
+    // Closest at k = 5 (y = -0.15 and +0.15), then back the way they came.
     const int toward = k <= 5 ? k : 10 - k;
     const Person a{3.0f, float(-1.5 + 0.25 * toward + 0.1), red};
     const Person b{3.1f, float(1.5 - 0.25 * toward - 0.1), blue};
@@ -153,7 +156,7 @@ int64_t id_of_a_after_meeting(double colour_weight) {
   std::vector<bool> used;
   auto m = match({a_end}, out, used);
   REQUIRE(m.count(0));
-  return m[0] == first_id_a ? 0 : 1;  // 0: kept, 1: switched
+  return m[0] == first_id_a ? 0 : 1;
 }
 
 }  // namespace
@@ -161,8 +164,8 @@ int64_t id_of_a_after_meeting(double colour_weight) {
 TEST_CASE("people: two people meeting and turning back keep their ids thanks to colour") {
   // Position alone cannot tell a meeting-and-turning-back from a crossing: the constant-velocity
   // prediction of each runs into the other, so the ids swap; the shirts' colours keep them.
-  CHECK(id_of_a_after_meeting(1.0) == 0);
-  CHECK(id_of_a_after_meeting(0.0) == 1);
+  CHECK(a_switched_after_meeting(1.0) == 0);
+  CHECK(a_switched_after_meeting(0.0) == 1);
 }
 
 TEST_CASE("people: two people crossing in the image with different shirts keep their ids") {
