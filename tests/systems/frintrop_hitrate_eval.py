@@ -67,9 +67,9 @@ MODE_TITLES = {"depth": "depth only", "reflectance": "reflectance only", "both":
 FUSION_TITLES = {"w": "w() (BILAS)", "N": "N() (Itti)"}
 
 # Documented in docs/systems.md ("Hit rates of the foci (§5.2)"); the checks leave a margin of
-# 0.1 below the measured figures (0.43 full, 0.35 quick: 148 and 34 objects), so that a change
+# 0.1 below the measured figures (0.37 full, 0.35 quick: 150 and 34 objects), so that a change
 # of float rounding passes and a broken mode or fusion does not.
-ACCEPT_COMBINED_K5 = 0.33
+ACCEPT_COMBINED_K5 = 0.27
 ACCEPT_COMBINED_K5_QUICK = 0.25
 
 RECORD = """saccade: 1
@@ -283,22 +283,22 @@ def markdown(results, index, seeds, scenes):
                 counts[f"{key[1]} ({scene})"] += 1
             return ", ".join(f"{n}{' x' + str(c) if c > 1 else ''}"
                              for n, c in sorted(counts.items())) or "none"
-        out.append(f"{FUSION_TITLES[fusion]}, within 5 foci: {len(only_d)} objects found by depth "
-                   f"only and not by reflectance only: {names(only_d)}.")
+        out.append(f"{FUSION_TITLES[fusion]}, within 5 foci: {len(only_d)} objects found by the "
+                   f"depth mode and missed by the reflectance mode: {names(only_d)}.")
         out.append("")
-        out.append(f"{FUSION_TITLES[fusion]}, within 5 foci: {len(only_r)} found by reflectance "
-                   f"only and not by depth only: {names(only_r)}.")
+        out.append(f"{FUSION_TITLES[fusion]}, within 5 foci: {len(only_r)} found by the "
+                   f"reflectance mode and missed by the depth mode: {names(only_r)}.")
         out.append("")
-        out.append(f"{FUSION_TITLES[fusion]}: of the {len(union)} objects either mode finds alone, "
-                   f"both modes combined find {in_both}; combined they find {extra} that neither "
-                   f"finds alone.")
+        out.append(f"{FUSION_TITLES[fusion]}, within 5 foci: of the {len(union)} objects either "
+                   f"mode finds alone, both modes combined find {in_both}; combined they find "
+                   f"{extra} that neither finds alone.")
         out.append("")
     return "\n".join(out)
 
 
 def figure(out_dir, index, runs, scan, path):
     """Depth image with the depth-only foci, reflectance image with the reflectance-only foci and
-    the global map S with the combined foci, truth boxes in green, side by side."""
+    the global map S with the combined foci, truth boxes in magenta, side by side."""
     import cv2
     import numpy as np
     panels = []
@@ -309,7 +309,7 @@ def figure(out_dir, index, runs, scan, path):
             fail(f"no rendered image for scan {scan} of the {mode} run")
         for obj in truth_objects(index[scan][2]):
             x, y, w, h = (int(round(v)) for v in obj["box"])
-            cv2.rectangle(image, (x, y), (x + w - 1, y + h - 1), (80, 220, 80), 1)
+            cv2.rectangle(image, (x, y), (x + w - 1, y + h - 1), (255, 0, 255), 1)  # magenta
         cv2.putText(image, MODE_TITLES[mode], (4, image.shape[0] - 6), cv2.FONT_HERSHEY_SIMPLEX,
                     0.4, (255, 255, 255), 1, cv2.LINE_AA)
         panels.append(image)

@@ -1,4 +1,5 @@
-# System 3 hit-rate evaluation, viewpoint: the apartment's dining room, facing the table and chairs.
+# System 3 hit-rate evaluation, viewpoint: the apartment's dining room, facing the table and
+# chairs.
 name: frintrop_apartment_dining
 base: ../../apartment.yaml
 seed: 49

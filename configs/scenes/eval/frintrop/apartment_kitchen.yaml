@@ -1,4 +1,5 @@
-# System 3 hit-rate evaluation, viewpoint: the apartment's kitchen, facing the counters and the table.
+# System 3 hit-rate evaluation, viewpoint: the apartment's kitchen, facing the counters and the
+# table.
 name: frintrop_apartment_kitchen
 base: ../../apartment.yaml
 seed: 50

@@ -1,4 +1,5 @@
-# System 3 hit-rate evaluation, viewpoint: the apartment's living room, facing the sofa (configs/scenes/apartment.yaml).
+# System 3 hit-rate evaluation, viewpoint: the apartment's living room, facing the sofa
+# (configs/scenes/apartment.yaml).
 name: frintrop_apartment_living
 base: ../../apartment.yaml
 seed: 47

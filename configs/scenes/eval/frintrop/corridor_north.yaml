@@ -1,4 +1,5 @@
-# System 3 hit-rate evaluation, viewpoint: the corridor from its south end, looking north (extinguisher, bench, door leaf, exit sign, tape, bin).
+# System 3 hit-rate evaluation, viewpoint: the corridor from its south end, looking north
+# (extinguisher, bench, door leaf, exit sign, tape, bin).
 name: frintrop_corridor_north
 base: office_base.yaml
 seed: 45

@@ -1,4 +1,5 @@
-# System 3 hit-rate evaluation, viewpoint: the corridor from its north end, looking south (bin, tape, exit sign, door leaf, bench, plant).
+# System 3 hit-rate evaluation, viewpoint: the corridor from its north end, looking south (bin,
+# tape, exit sign, door leaf, bench, plant).
 name: frintrop_corridor_south
 base: office_base.yaml
 seed: 46

@@ -1,4 +1,5 @@
-# System 3 hit-rate evaluation, viewpoint: the office from the west, facing the open door (as configs/scenes/office_corridor.yaml).
+# System 3 hit-rate evaluation, viewpoint: the office from the west, facing the open door (as
+# configs/scenes/office_corridor.yaml).
 name: frintrop_office_door
 base: office_base.yaml
 seed: 41

@@ -1,8 +1,9 @@
-# System 3 hit-rate evaluation, viewpoint: the office from the north, facing the south wall (warning sign, chairs, bin, box).
+# System 3 hit-rate evaluation, viewpoint: the office from the north, facing the south wall
+# (warning sign, chairs, bin, box).
 name: frintrop_office_south
 base: office_base.yaml
 seed: 42
 
 robot:
   path:
-    - {t: 0, at: [2.4, 3.2], yaw_deg: -70}
+    - {t: 0, at: [2.2, 2.9], yaw_deg: -70}
