@@ -76,8 +76,8 @@ endif()
 # System 3, §6: the focus-region classifier (configs/models/bilas_objects.txt) on held-out
 # simulated scans (8 scans of three sets here; the full evaluation is the command in
 # docs/systems.md): accuracy against the truth, confusion, precision and recall, and the share
-# of the scan classified; fails when the accuracy falls below 0.45 (documented: 0.53 on these
-# scans, 0.56 on the full set).
+# of the scan classified; fails when the accuracy falls below 0.50 (documented: 0.63 on these
+# scans, 0.65 on the full set).
 if(TARGET saccade AND TARGET saccade_drivers AND TARGET saccade_laser AND TARGET saccade_io
    AND TARGET saccade_features AND TARGET saccade_classify)
   add_test(NAME systems.frintrop_bilas_classify

@@ -31,9 +31,10 @@ import numpy as np
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import frintrop_bilas_dataset as ds  # noqa: E402
 
-# docs/systems.md documents 0.56 on the full evaluation set (0.53 on the --quick sets); below
-# this the model (or the graph in front of it) has clearly regressed.
-MIN_ACCURACY = 0.45
+# docs/systems.md documents 0.65 on the full evaluation set and 0.63 on the --quick sets, where
+# always answering the most frequent class gives 0.52 and 0.48; below this the model (or the
+# graph in front of it) has clearly regressed.
+MIN_ACCURACY = 0.50
 
 
 def parse_args():
