@@ -176,7 +176,8 @@ class Candidates : public Node {
       throw Error(SACCADE_ERROR_BAD_INPUT,
                   std::string(kNode) + ": input 'grid': expected 7 values (x_min x_max y_min "
                                        "y_max cell_size rows cols) with cell_size > 0; got " +
-                      std::to_string(grid.count));
+                      std::to_string(grid.count) + " values" +
+                      (grid.count >= 5 ? ", cell_size " + std::to_string(grid.data[4]) : ""));
     const double x_max = grid.data[1], y_max = grid.data[3], cell = grid.data[4];
     if (occ_view.width() != height_view.width() || occ_view.height() != height_view.height() ||
         grid.data[5] != float(occ_view.height()) || grid.data[6] != float(occ_view.width()))
@@ -193,7 +194,10 @@ class Candidates : public Node {
         throw Error(SACCADE_ERROR_BAD_INPUT,
                     std::string(kNode) + ": input 'camera': expected 18 values (fx fy cx cy "
                                          "width height r00..r22 tx ty tz) with fx, fy > 0; got " +
-                        std::to_string(c.count));
+                        std::to_string(c.count) + " values" +
+                        (c.count >= 2 ? ", fx " + std::to_string(c.data[0]) + ", fy " +
+                                            std::to_string(c.data[1])
+                                      : ""));
       cam = Camera{c.data[0], c.data[1], c.data[2], c.data[3], c.data[4], c.data[5], {}, {}};
       for (int k = 0; k < 9; ++k) cam.r[k] = c.data[6 + k];
       for (int k = 0; k < 3; ++k) cam.t[k] = c.data[15 + k];

@@ -135,3 +135,43 @@ TEST_CASE("pipeline: stereo plan-view candidates find the people of the approach
   CHECK(recall >= 0.85);
   CHECK(precision >= 0.9);
 }
+
+// Cost per call of each node on one frame of the approach scene at 320x240 (thread CPU time,
+// OpenCV on one thread; printed for docs/nodes/people.md, never asserted). The repeated calls
+// must give the outputs of the first ones (no state leaks from call to call).
+TEST_CASE("pipeline: cost per call of each node at 320x240") {
+  Harness h(SACCADE_DRIVERS_PLUGIN);
+  h.registry.add_library(SACCADE_STEREO_PLUGIN);
+  h.registry.add_library(SACCADE_TEST_PLUGIN);
+  const fs::path dir = scratch_dir("cost");
+  const std::string calibration = (dir / "stereo.yml").string();
+  auto camera = h.make("saccade.drivers.bumblebee",
+                       {{"scene", std::string(SACCADE_SOURCE_DIR) + "/configs/scenes/approach.yaml"},
+                        {"resolution", "320x240"}, {"start", "4"}, {"calibration", calibration}});
+  auto disparity = h.make("saccade.stereo.disparity");
+  auto reproject = h.make("saccade.stereo.reproject",
+                          {{"calibration", calibration}, {"offset", "[0.1, 0]"}});
+  auto plan = h.make("saccade.people.plan_view");
+  auto candidates = h.make("saccade.people.candidates");
+  const auto frame = camera->process({}, 0).outputs;
+  const auto d = h.run(*disparity, {frame[0], frame[1]});
+  const auto points = h.run(*reproject, d[0]);
+  const auto maps = h.run(*plan, {points[0], points[1]});
+  const auto objects = h.run(*candidates, {maps[0], maps[1], maps[2], points[1]})[0];
+  const double sgbm = cpu_us_per_call([&](int) { h.run(*disparity, {frame[0], frame[1]}); }, 10);
+  const double rep = cpu_us_per_call([&](int) { h.run(*reproject, d[0]); });
+  const double pv = cpu_us_per_call([&](int) { h.run(*plan, {points[0], points[1]}); });
+  const double cand = cpu_us_per_call(
+      [&](int) { h.run(*candidates, {maps[0], maps[1], maps[2], points[1]}); });
+  MESSAGE("us per call: disparity (sgbm) " << sgbm << ", reproject " << rep << ", plan_view "
+                                           << pv << ", candidates " << cand);
+  CHECK(count_differences(mat_of(h.run(*disparity, {frame[0], frame[1]})[0]), mat_of(d[0])) == 0);
+  const auto maps2 = h.run(*plan, {h.run(*reproject, d[0])[0], points[1]});
+  CHECK(count_differences(mat_of(maps2[0]), mat_of(maps[0])) == 0);
+  CHECK(count_differences(mat_of(maps2[1]), mat_of(maps[1])) == 0);
+  const auto objects2 = h.run(*candidates, {maps[0], maps[1], maps[2], points[1]})[0];
+  REQUIRE(objects2.objects()->count == objects.objects()->count);
+  CHECK(objects.objects()->count >= 2);
+  CHECK(std::memcmp(objects2.objects()->items, objects.objects()->items,
+                    size_t(objects.objects()->count) * objects.objects()->item_size) == 0);
+}

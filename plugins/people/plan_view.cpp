@@ -145,7 +145,10 @@ class PlanView : public Node {
         throw Error(SACCADE_ERROR_BAD_INPUT,
                     std::string(kNode) + ": input 'camera': expected 18 values (fx fy cx cy "
                                          "width height r00..r22 tx ty tz) with fx, fy > 0; got " +
-                        std::to_string(cam.count));
+                        std::to_string(cam.count) + " values" +
+                        (cam.count >= 2 ? ", fx " + std::to_string(cam.data[0]) + ", fy " +
+                                              std::to_string(cam.data[1])
+                                        : ""));
       fxfy = double(cam.data[0]) * cam.data[1];
       for (int k = 0; k < 3; ++k) {
         axis[k] = cam.data[6 + 3 * k + 2];  // third column of robot_R_camera: optical z
