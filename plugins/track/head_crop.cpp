@@ -5,11 +5,11 @@
 //
 // The initial ellipse is centred in the object's box, with vertical semi-axis b = box height / 2
 // and horizontal a = b / aspect. With refine, a local search over centre offsets within
-// ±search·2a pixels (1 px steps) and sizes (1 − scale_step, 1, 1 + scale_step) keeps the
-// ellipse maximizing Birchfield's gradient score (1/N)·Σ |n(i) · g(i)| over N = points samples
-// of the perimeter (n: the unit normal, g: the 3x3 Sobel gradient of the gray image at the
-// nearest pixel; samples outside the image do not count, fewer than half inside scores 0); ties
-// keep the earlier candidate, the unrefined ellipse first.
+// ±search·2a pixels (at most ±48; 1 px steps) and sizes (1 − scale_step, 1, 1 + scale_step)
+// keeps the ellipse maximizing Birchfield's gradient score (1/N)·Σ |n(i) · g(i)| over
+// N = points samples of the perimeter (n: the unit normal, g: the 3x3 Sobel gradient of the gray
+// image at the nearest pixel; samples outside the image do not count, fewer than half inside
+// scores 0); ties keep the earlier candidate, the unrefined ellipse first.
 // The crop: the region centred on the ellipse, height 2b·(1 + margin), width height · width /
 // height of the crop (no distortion), rounded to whole pixels, replicated at the image border,
 // resized with cv::resize INTER_AREA.
@@ -19,8 +19,8 @@
 //        → out `crops` (GRAY8, width x (height·N): crop k in rows [k·height, (k+1)·height); no
 //          packet when N = 0), out `objects` (the N people that have a crop, in crop order,
 //          box = the refined ellipse's bounding box; draw with saccade.io.overlay shape:
-//          ellipse). Objects without a box, or whose region lies wholly outside the image, are
-//          left out of both.
+//          ellipse). Objects without a box (or a box that is empty, not finite or beyond
+//          ±100000 px), or whose region lies wholly outside the image, are left out of both.
 // Params:
 //   width       int px 8..512 (default 48), height int px 8..512 (default 40): crop size, the
 //               paper's 48x40 read as width x height like this project's image sizes
@@ -52,6 +52,8 @@ using namespace saccade::objects;
 
 constexpr uint32_t kMinCapacity = 64;
 constexpr double kPi = 3.14159265358979323846;
+constexpr float kMaxCoordinate = 1e5f;
+constexpr long kMaxSearch = 48;  // px: bounds the search's cost on huge boxes
 
 struct Ellipse {
   double cx, cy, a, b;  // centre, horizontal and vertical semi-axes (px)
@@ -131,9 +133,7 @@ class HeadCrop : public Node {
     for (uint32_t k = 0; k < people.size(); ++k) {
       const saccade_object_t& o = people[k];
       if (!(o.flags & SACCADE_OBJECT_HAS_BOX)) continue;
-      if (!std::isfinite(o.box[0]) || !std::isfinite(o.box[1]) || !std::isfinite(o.box[2]) ||
-          !std::isfinite(o.box[3]) || !(o.box[3] > 0) || !(o.box[2] > 0))
-        continue;
+      if (!usable(o.box)) continue;
       const double b = 0.5 * o.box[3];
       Ellipse e{o.box[0] + 0.5 * o.box[2], o.box[1] + b, b / aspect_, b};
       if (refine_) e = refined(e);
@@ -174,6 +174,13 @@ class HeadCrop : public Node {
     cv::Rect region;
   };
 
+  // Finite, non-empty and within ±kMaxCoordinate pixels (so that pixel positions fit an int).
+  static bool usable(const float* box) {
+    for (int k = 0; k < 4; ++k)
+      if (!std::isfinite(box[k]) || std::abs(box[k]) > kMaxCoordinate) return false;
+    return box[2] > 0 && box[3] > 0;
+  }
+
   cv::Rect crop_region(const Ellipse& e) const {
     const double h = 2 * e.b * (1 + margin_);
     const double w = h * width_ / height_;
@@ -194,7 +201,8 @@ class HeadCrop : public Node {
   }
 
   Ellipse refined(const Ellipse& start) {
-    const int radius = static_cast<int>(std::lround(search_ * 2 * start.a));
+    const int radius =
+        static_cast<int>(std::min(std::lround(search_ * 2 * start.a), kMaxSearch));
     const double grow = 1 + scale_step_;
     // Gradients over everything the candidates can touch (the largest ellipse at every offset).
     const double reach_x = radius + grow * start.a, reach_y = radius + grow * start.b;
