@@ -19,7 +19,7 @@
 //            same way, on `on_off`, with `off_on` all 0 — the combination the paper argues
 //            against (§4.1, Fig. 5), for comparisons
 // Surround: the box is clipped at the image border and s is the mean of the pixels inside it
-// (a box sum by cv::boxFilter with zero border, divided by the number of pixels inside), so no
+// (a box sum with zero border, divided by the number of pixels inside), so no
 // mirrored pixels count twice on the small coarse scales (23 × 14 at scale 4 of a 361 × 211
 // scan, next to a 15 × 15 box). The box includes the center pixel; leaving it out would only
 // scale each difference by n / (n − 1), n the box's pixel count ((2r + 1)² inside the image).
@@ -66,6 +66,46 @@ void accumulate_row(const float* c, const float* sum, const float* inv_count, fl
       on[x] += std::max(d, 0.0f);
       off[x] += std::max(-d, 0.0f);
     }
+  }
+}
+
+// sum = the (2r + 1)² box sum around every pixel of src, pixels beyond the border counting 0,
+// as running sums in double (the precision cv::boxFilter sums float images in). Written by
+// hand: cv::boxFilter builds a filter engine and allocates its buffers on every call (60
+// allocations a call at 3 scales × 2 radii). rows (CV_64F, src's size) and column (the sums
+// of one output row) are buffers kept by the caller.
+void box_sum(const cv::Mat& src, int r, cv::Mat& rows, std::vector<double>& column,
+             cv::Mat& sum) {
+  const int w = src.cols, h = src.rows;
+  rows.create(h, w, CV_64FC1);
+  sum.create(h, w, CV_32FC1);
+  for (int y = 0; y < h; ++y) {  // along x
+    const float* in = src.ptr<float>(y);
+    double* out = rows.ptr<double>(y);
+    double run = 0;
+    for (int x = 0; x < std::min(r, w); ++x) run += in[x];
+    for (int x = 0; x < w; ++x) {
+      if (x + r < w) run += in[x + r];
+      if (x - r - 1 >= 0) run -= in[x - r - 1];
+      out[x] = run;
+    }
+  }
+  column.assign(size_t(w), 0.0);  // along y: column[x] = Σ rows[y − r .. y + r][x]
+  for (int y = 0; y < std::min(r, h); ++y) {
+    const double* in = rows.ptr<double>(y);
+    for (int x = 0; x < w; ++x) column[size_t(x)] += in[x];
+  }
+  for (int y = 0; y < h; ++y) {
+    if (y + r < h) {
+      const double* in = rows.ptr<double>(y + r);
+      for (int x = 0; x < w; ++x) column[size_t(x)] += in[x];
+    }
+    if (y - r - 1 >= 0) {
+      const double* in = rows.ptr<double>(y - r - 1);
+      for (int x = 0; x < w; ++x) column[size_t(x)] -= in[x];
+    }
+    float* out = sum.ptr<float>(y);
+    for (int x = 0; x < w; ++x) out[x] = float(column[size_t(x)]);
   }
 }
 
@@ -132,9 +172,7 @@ class CenterSurround : public Node {
       s.on.setTo(0);
       s.off.setTo(0);
       for (size_t r = 0; r < radii_.size(); ++r) {
-        const int side = 2 * radii_[r] + 1;
-        cv::boxFilter(center, sum_[k], CV_32F, cv::Size(side, side), cv::Point(-1, -1), false,
-                      cv::BORDER_CONSTANT);
+        box_sum(center, radii_[r], row_sums_[k], column_, sum_[k]);
         for (int y = 0; y < center.rows; ++y)
           accumulate_row(center.ptr<float>(y), sum_[k].ptr<float>(y),
                          s.inv_count[r].ptr<float>(y), s.on.ptr<float>(y), s.off.ptr<float>(y),
@@ -166,6 +204,7 @@ class CenterSurround : public Node {
     total_on_.create(finest, CV_32FC1);
     total_off_.create(finest, CV_32FC1);
     sum_.resize(centers_.size());
+    row_sums_.resize(centers_.size());
     for (size_t k = 0; k < centers_.size(); ++k) {
       const cv::Size size = pyramid::Gaussian::size_at(int(width), int(height), centers_[k]);
       Scale& s = per_scale_[k];
@@ -193,6 +232,8 @@ class CenterSurround : public Node {
   pyramid::Gaussian levels_;
   std::vector<Scale> per_scale_;
   std::vector<cv::Mat> sum_;            // box sums, one buffer per scale
+  std::vector<cv::Mat> row_sums_;       // their sums along x (double), one per scale
+  std::vector<double> column_;
   pyramid::Upsampler upsampler_;
   cv::Mat total_on_, total_off_;  // reused between calls
 };

@@ -92,7 +92,8 @@ class Upsampler {
     const cv::Mat* src = &map;
     for (int step = octaves; step >= 1; --step) {
       cv::Mat& dst = steps_[size_t(step - 1)];
-      double_size(*src, dst, Gaussian::size_at(acc.cols, acc.rows, step - 1));
+      double_size(*src, dst, Gaussian::size_at(acc.cols, acc.rows, step - 1),
+                  rows_[size_t(step - 1)]);
       src = &dst;
     }
     cv::add(acc, *src, acc);
@@ -100,11 +101,11 @@ class Upsampler {
 
  private:
   // dst (size, each side 2n − 1 or 2n of src's n) = src at (x / 2, y / 2), edges replicated.
-  void double_size(const cv::Mat& src, cv::Mat& dst, cv::Size size) {
+  void double_size(const cv::Mat& src, cv::Mat& dst, cv::Size size, cv::Mat& row) {
     dst.create(size, CV_32FC1);
-    row_.create(1, src.cols, CV_32FC1);
+    row.create(1, src.cols, CV_32FC1);
     const int last_x = src.cols - 1, last_y = src.rows - 1;
-    float* r = row_.ptr<float>();
+    float* r = row.ptr<float>();
     for (int y = 0; y < size.height; ++y) {
       const float* a = src.ptr<float>(std::min(y / 2, last_y));
       const float* b = src.ptr<float>(std::min((y + 1) / 2, last_y));  // = a for even y
@@ -116,7 +117,7 @@ class Upsampler {
   }
 
   std::array<cv::Mat, kMaxLevel> steps_;  // steps_[k]: the map at k scales above acc
-  cv::Mat row_;
+  std::array<cv::Mat, kMaxLevel> rows_;   // rows_[k]: one row of the input of step k + 1
 };
 
 }  // namespace saccade::saliency::pyramid
