@@ -25,7 +25,8 @@
 //        for colour, bins for gray) → out `tracks`: the confirmed tracks, by id: id, label
 //        "person", score = L of this frame's assignment (0 when coasting), position = filtered
 //        x, y and the last z, box = the last assigned detection's, attributes vx, vy (m/s) and
-//        missed (frames since the last detection). Detections without a position are ignored.
+//        missed (frames since the last detection). Detections without a position, or with a
+//        coordinate not finite or beyond ±10 km, are ignored.
 // Params:
 //   position_noise   float m 0.001..10 (default 0.1): measurement noise σ of a floor position
 //   acceleration     float m/s² 0.001..100 (default 2): white-noise acceleration σ (process noise)
@@ -68,6 +69,7 @@ namespace {
 using namespace saccade::objects;
 
 constexpr uint32_t kMinCapacity = 64;
+constexpr float kMaxDistance = 1e4f;  // m: farther (or non-finite) positions are ignored
 constexpr double kForbidden = 1e9;  // cost of a refused pair: chosen only when nothing else fits
 
 struct Track {
@@ -201,9 +203,9 @@ class People : public Node {
     for (uint32_t k = 0; k < input.size(); ++k) {
       const saccade_object_t& o = input[k];
       if (!(o.flags & SACCADE_OBJECT_HAS_POSITION)) continue;
-      if (!std::isfinite(o.position[0]) || !std::isfinite(o.position[1]) ||
-          !std::isfinite(o.position[2]))
-        continue;
+      bool plausible = true;
+      for (float v : o.position) plausible = plausible && std::abs(v) <= kMaxDistance;  // NaN fails
+      if (!plausible) continue;
       Detection d{};
       d.index = k;
       d.x = o.position[0];
