@@ -132,17 +132,24 @@ std::unique_ptr<fl::Engine> load_engine(const std::string& text, const std::stri
   }
 
   // Rules that do not parse are left unloaded by fuzzylite (with a log line we silenced):
-  // loading one again gives its message.
+  // loading one again gives its message. fuzzylite keeps the rules in file order, so the k-th
+  // rule of the engine is the k-th "rule:" line.
   std::vector<std::pair<std::string, int>> rule_lines;
   for (const Section& s : sections)
     rule_lines.insert(rule_lines.end(), s.rules.begin(), s.rules.end());
+  std::size_t index = 0;
   for (std::size_t b = 0; b < engine->numberOfRuleBlocks(); ++b) {
     const fl::RuleBlock* block = engine->getRuleBlock(b);
     for (fl::Rule* rule : block->rules()) {
+      const std::size_t k = index++;
       if (rule->isLoaded()) continue;
       int line = 0;
-      for (const auto& [rule_text, number] : rule_lines)
-        if (rule_text == rule->getText()) line = number;
+      if (k < rule_lines.size() && rule_lines[k].first == rule->getText()) {
+        line = rule_lines[k].second;
+      } else {
+        for (const auto& [rule_text, number] : rule_lines)
+          if (!line && rule_text == rule->getText()) line = number;
+      }
       std::string message = "does not parse";
       try {
         rule->load(engine.get());
