@@ -166,7 +166,7 @@ nodes:
   # boosted classifier rather than a cascade: only 5 regions a scan are classified.
   # open: the context around a focus region; a focus region often lies inside its object (a
   # flat patch), so each box is grown by its own size on every side (margin 1: held-out
-  # accuracy on the evaluation scans 0.65, against 0.51 with margin 0.5 and 0.50 without).
+  # accuracy on the evaluation scans 0.65, against 0.51 with margin 0.5 and 0.49 without).
   haar:
     plugin: saccade.features.haar
     inputs:
