@@ -131,7 +131,8 @@ def record(saccade, scenes, seeds, work):
             config = folder / "record.yaml"
             config.write_text(RECORD.format(scene=scene, seed=seed, scan_time=SCAN_TIME))
             run([saccade, "run", config, "--out", folder, "-q"], f"recording {scene.name}")
-            records = [json.loads(line) for line in (folder / "truth.jsonl").read_text().splitlines()]
+            lines = (folder / "truth.jsonl").read_text().splitlines()
+            records = [json.loads(line) for line in lines]
             pcds = sorted(folder.glob("scan_*.pcd"))
             if len(records) != 1 or len(pcds) != 1:
                 fail(f"{scene.name}: expected one scan and one truth record, got {len(pcds)} "
@@ -266,9 +267,11 @@ def markdown(results, index, seeds, scenes):
             row.append(str(sum(1 for v in of if v[0] is not None and v[0] < 5)))
         out.append("| " + " | ".join(row) + " |")
     out.append("")
-    for fusion in results and sorted({f for f, _ in results}, key=lambda f: f != "w"):
+    def hit(found, key):  # found within 5 foci, centre criterion
+        return found[key][0] is not None and found[key][0] < 5
+
+    for fusion in sorted({f for f, _ in results}, key=lambda f: f != "w"):
         d, r, b = (results[(fusion, m)] for m in ("depth", "reflectance", "both"))
-        hit = lambda found, key: found[key][0] is not None and found[key][0] < 5  # noqa: E731
         only_d = [key for key in d if hit(d, key) and not hit(r, key)]
         only_r = [key for key in d if hit(r, key) and not hit(d, key)]
         union = [key for key in d if hit(d, key) or hit(r, key)]
@@ -278,7 +281,7 @@ def markdown(results, index, seeds, scenes):
         def names(keys):
             counts = {}
             for key in keys:
-                scene, seed, _ = index[key[0]]
+                scene = index[key[0]][0]
                 counts.setdefault(f"{key[1]} ({scene})", 0)
                 counts[f"{key[1]} ({scene})"] += 1
             return ", ".join(f"{n}{' x' + str(c) if c > 1 else ''}"
@@ -296,7 +299,7 @@ def markdown(results, index, seeds, scenes):
     return "\n".join(out)
 
 
-def figure(out_dir, index, runs, scan, path):
+def figure(out_dir, index, scan, path):
     """Depth image with the depth-only foci, reflectance image with the reflectance-only foci and
     the global map S with the combined foci, truth boxes in magenta, side by side."""
     import cv2
@@ -362,7 +365,7 @@ def main():
                 scan = next((k for k, (s, _, _) in enumerate(index) if s == name), None)
                 if scan is None:
                     fail(f"--figure-scenes: '{name}' was not evaluated")
-                figure(work, index, results, scan,
+                figure(work, index, scan,
                        pathlib.Path(args.images) / f"frintrop-hitrate-{name.replace('_', '-')}.png")
         combined = rate(results[("w", "both")], 5, 0)
         limit = ACCEPT_COMBINED_K5_QUICK if args.quick else ACCEPT_COMBINED_K5
