@@ -12,11 +12,12 @@ configs/frintrop_bilas.yaml on one thread, on bimodal scans replayed from memory
    nodes saccade.io.* and the classifier stage of §6) is left out; a second
    copy has saccade.fusion.itti_normalize (Itti's N(), its default params) in place of every
    saccade.fusion.uniqueness (w() and n(0, m)).
-3. Runs `saccade bench --threads 1` on each (OpenCV's thread pool limited to one thread too), with the focus node set to 1 focus (time to the
-   first focus) and to 5 foci, the variants interleaved in the same run and repeated; prints
-   the medians of the per-scan time (the sum of the node medians without the replay source),
-   the per-node breakdown at 5 foci, the ratio N() / w(), and the process's CPU time per scan
-   with and without its start-up (a 2-scan run of the same config).
+3. Runs `saccade bench --threads 1` on each (OpenCV's thread pool limited to one thread too),
+   with the focus node set to 1 focus (time to the first focus) and to 5 foci, the variants
+   interleaved in the same run and repeated; prints the medians of the per-scan time (the sum
+   of the node medians without the replay source), the per-node breakdown at 5 foci, the ratio
+   N() / w(), and the process's CPU time per scan with and without its start-up (a 2-scan run
+   of the same config).
 
 --smoke runs everything with a few scans and repetitions and checks only that the tools ran and
 printed their figures (never how fast anything is); the ctest bench.frintrop_bilas.smoke runs it.
