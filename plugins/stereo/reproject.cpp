@@ -28,7 +28,7 @@
 //   offset           float list m, 2 values (0, 0): mount position x, y in the robot frame
 //   pan, tilt        float deg [-180, 180], [-90, 90] (0, 0)
 //   origin           enum midpoint|left (midpoint)
-//   max_depth        float m (0, 1000] (15): farther points (along the optical axis) are dropped
+//   max_depth        float m [0.01, 1000] (15): farther points (along the optical axis) are dropped
 //   frame_id         string (robot): the points' frame id
 //
 //   points:
