@@ -3,8 +3,9 @@
 simulated scans, against the simulator's truth.
 
 configs/frintrop_bilas.yaml (with its trained model, or --model FILE) runs through `saccade run`
-on the evaluation scan sets of frintrop_bilas_dataset.py (EVAL_SETS: the configuration's
-default office scans, three office poses never trained on, and the rearranged apartment),
+on the evaluation scan sets of frintrop_bilas_dataset.py (scan_sets("eval"): the
+configuration's default office scans, three office poses never trained on, and the rearranged
+apartment),
 which no training scan comes from. Each focus region's true class is that of the truth object
 its peak lies in (the smallest box holding it), `background` when it hits none; its predicted
 class is the classifier's label (frintrop_bilas_objects.jsonl's records, i.e. the node's

@@ -2,10 +2,11 @@
 """System 3 (BILAS, Frintrop et al. §6): the training set of the focus-region classifier, made
 from simulated laser scans with truth.
 
-configs/frintrop_bilas.yaml runs (through `saccade run`) on the scan sets of TRAIN_SETS below,
-with its writers replaced by writers of the plain depth and reflectance images, the scanner's
-truth and the foci. Every scan gives labelled patches, cut from the depth and from the
-reflectance image with the same box:
+configs/frintrop_bilas.yaml runs (through `saccade run`) on the training scan sets of
+scan_sets() below, with its writers replaced by writers of the plain depth and reflectance
+images, the scanner's truth and the foci. Every scan gives labelled patches, cut from the depth
+and from the reflectance image with the same box, grown by the `margin` of the config's haar
+node as that node grows a region:
   - every truth object (a solid or a person) at least MIN_TRUTH_SIDE px wide and high and at
     least half visible, in its truth box (range-image pixels);
   - every focus region, in its box, labelled with the truth object its peak lies in (the
@@ -17,16 +18,16 @@ people): chair, person, other (every other truth object: desks, tables, doors, s
 sofas, shelves, ...) and background.
 
 The patches are written as a folder per class, for `saccade train --images`:
-    OUT/depth/<class>/<set>_<scan>_<source><n>.png  and  the same under OUT/reflectance/
+    OUT/patches/depth/<class>/<set>_<scan>_<source><n>.png, the same under OUT/patches/reflectance/
 (source t: a truth box, f: a focus region, r: a random background box)
 The file name's group (up to the first '_') is the scan set, so `--group-delimiter _` holds
 out whole scan sets (one pose or one stretch of a tour), never a neighbour of a training scan.
 
-The scans are those of TRAIN_SETS only: the simulated apartment's home tour with and without
-its resident, and the office and corridor from robot poses other than the configuration's
-default one, with a visitor standing in the room. EVAL_SETS (the default office scans, other
-office poses and the rearranged apartment) are disjoint from them and are what
-frintrop_bilas_classify_eval.py measures on.
+The training scans: the simulated apartment's home tour with and without its resident (in 20 s
+stretches), and the office and corridor from 16 robot poses other than the configuration's
+default one (OFFICE_TRAIN_POSES), most with a visitor standing in the room. The evaluation
+sets (the default office scans, the poses of OFFICE_EVAL_POSES and the rearranged apartment)
+are disjoint from them and are what frintrop_bilas_classify_eval.py measures on.
 
 usage: frintrop_bilas_dataset.py SACCADE OUT [--quick] [--margin M]
   --quick: the first three training sets only (a smoke run)
