@@ -29,6 +29,7 @@ import tempfile
 import cv2
 import numpy as np
 
+sys.dont_write_bytecode = True  # no __pycache__ in the source tree
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import frintrop_bilas_dataset as ds  # noqa: E402
 
