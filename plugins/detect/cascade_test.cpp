@@ -8,6 +8,8 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/objdetect.hpp>
 
+#include <numbers>
+
 using namespace saccade::test;
 namespace sim = saccade::sim;
 
@@ -15,6 +17,7 @@ namespace {
 
 const char* kId = "saccade.detect.cascade";
 const char* kCascade = "/usr/share/opencv4/haarcascades/haarcascade_frontalface_default.xml";
+constexpr double kPi = std::numbers::pi;  // a yaw of pi faces the camera
 
 const saccade_object_t& item(const PacketRef& p, uint32_t k) {
   REQUIRE(p.objects());
@@ -78,7 +81,7 @@ bool have_cascade() {
 
 TEST_CASE("cascade: on regions, the face box is detectMultiScale's largest face on the crop") {
   if (!have_cascade()) return;
-  const Render r = render_person(1.5, sim::test::kPi, 640, 480, 58.0);
+  const Render r = render_person(1.5, kPi, 640, 480, 58.0);
   REQUIRE(r.head.area() > 0);
   cv::Mat gray;
   cv::cvtColor(r.color, gray, cv::COLOR_BGR2GRAY);
@@ -130,7 +133,7 @@ TEST_CASE("cascade: on regions, the face box is detectMultiScale's largest face 
 
 TEST_CASE("cascade: margin and min_region: the widened region, scaled up, as detectMultiScale") {
   if (!have_cascade()) return;
-  const Render r = render_person(2.0, sim::test::kPi, 320, 240, 66.0);
+  const Render r = render_person(2.0, kPi, 320, 240, 66.0);
   REQUIRE(r.head.area() > 0);
   cv::Mat gray;
   cv::cvtColor(r.color, gray, cv::COLOR_BGR2GRAY);
@@ -171,7 +174,7 @@ TEST_CASE("cascade: margin and min_region: the widened region, scaled up, as det
 
 TEST_CASE("cascade: without objects, the whole image gives detectMultiScale's faces") {
   if (!have_cascade()) return;
-  const Render r = render_person(1.0, sim::test::kPi, 640, 480, 58.0);
+  const Render r = render_person(1.0, kPi, 640, 480, 58.0);
   for (int32_t format : {SACCADE_PIXEL_BGR8, SACCADE_PIXEL_RGB8, SACCADE_PIXEL_GRAY8}) {
     CAPTURE(format);
     cv::Mat input, gray;
@@ -205,7 +208,7 @@ TEST_CASE("cascade: keep = confirmed passes on a frontal face and drops the back
       CAPTURE(d);
       for (bool frontal : {true, false}) {
         CAPTURE(frontal);
-        const Render r = render_person(d, frontal ? sim::test::kPi : 0.0, width, height, hfov);
+        const Render r = render_person(d, frontal ? kPi : 0.0, width, height, hfov);
         REQUIRE(r.head.area() > 0);
         auto boxes = h.objects({{"person", float(r.head.x), float(r.head.y), float(r.head.width),
                                  float(r.head.height)}});
@@ -224,7 +227,7 @@ TEST_CASE("cascade: small heads at 320x240 need min_region") {
   if (!have_cascade()) return;
   // At 3 m the Bumblebee's 66° view at 320x240 makes the head about 17 px tall, below the
   // cascade's 24 px window: found only once the region is scaled up.
-  const Render r = render_person(3.0, sim::test::kPi, 320, 240, 66.0);
+  const Render r = render_person(3.0, kPi, 320, 240, 66.0);
   REQUIRE(r.head.height < 24);
   Harness h;
   auto boxes = [&] {
