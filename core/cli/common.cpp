@@ -16,18 +16,19 @@ std::vector<fs::path>& plugin_dirs() {
   return dirs;
 }
 
-std::string joined(const std::vector<std::string>& items, const std::string& sep) {
-  std::string out;
-  for (size_t i = 0; i < items.size(); ++i) out += (i ? sep : "") + items[i];
-  return out;
-}
-
 std::shared_ptr<const host::NodeInfo> info_of(const std::shared_ptr<host::Library>& lib,
                                               const saccade_node_descriptor_t* d) {
   return std::make_shared<const host::NodeInfo>(host::NodeInfo{d, lib});
 }
 
 }  // namespace
+
+std::string joined(const std::vector<std::string>& items, const std::string& sep) {
+  std::string out;
+  for (size_t i = 0; i < items.size(); ++i) out += (i ? sep : "") + items[i];
+  return out;
+}
+
 
 void exit_with(int code) { throw CLI::RuntimeError(code); }
 

@@ -23,6 +23,9 @@ class Error : public std::runtime_error {
 // Ends the program with `code` (after stack unwinding) without printing anything.
 [[noreturn]] void exit_with(int code);
 
+// The items separated by `sep`.
+std::string joined(const std::vector<std::string>& items, const std::string& sep);
+
 // Prints "saccade: warning: <message>" to stderr.
 void warn(const std::string& message);
 

@@ -133,12 +133,6 @@ void field(const std::string& indent, const std::string& key, const std::string&
   std::cout << indent << key << pad << value << "\n";
 }
 
-std::string joined(const std::vector<std::string>& items, const std::string& sep) {
-  std::string out;
-  for (size_t i = 0; i < items.size(); ++i) out += (i ? sep : "") + items[i];
-  return out;
-}
-
 void print_library(const host::Library& lib) {
   std::cout << "Library\n";
   field("  ", "File", fs::absolute(lib.path()).lexically_normal().string());

@@ -24,7 +24,7 @@ namespace {
 const fs::path kConfigDir = fs::path(SACCADE_SOURCE_DIR) / "tests" / "config";
 const fs::path kPluginDir = SACCADE_CONFIG_TEST_PLUGIN_DIR;
 
-std::shared_ptr<Registry> test_registry() {
+std::shared_ptr<Registry> config_registry() {
   static std::shared_ptr<Registry> registry = [] {
     auto r = std::make_shared<Registry>();
     r->scan({kPluginDir});
@@ -35,7 +35,7 @@ std::shared_ptr<Registry> test_registry() {
 
 LoadOptions with_registry(std::vector<std::string> overrides = {}) {
   LoadOptions opts;
-  opts.registry = test_registry();
+  opts.registry = config_registry();
   opts.set_overrides = std::move(overrides);
   return opts;
 }
@@ -89,7 +89,7 @@ nodes:
 }  // namespace
 
 TEST_CASE("config: every planted mistake is reported at its line and column") {
-  REQUIRE_MESSAGE(test_registry()->find("test.config.camera"), "config test plugins not built");
+  REQUIRE_MESSAGE(config_registry()->find("test.config.camera"), "config test plugins not built");
   const fs::path file = kConfigDir / "bad.yaml";
   const auto expected = annotations(file);
   REQUIRE(expected.size() >= 8);

@@ -22,6 +22,13 @@ void require_readable(const std::filesystem::path& path) {
   if (std::filesystem::is_directory(status)) fail(path, "is a directory, not a file");
 }
 
+std::string read_all(const std::filesystem::path& path) {
+  require_readable(path);
+  std::ifstream in(path, std::ios::binary);
+  if (!in) fail(path, "cannot open for reading");
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
 void copy_name(char* dst, size_t size, const std::string& src) {
   const size_t n = std::min(size - 1, src.size());
   std::memcpy(dst, src.data(), n);

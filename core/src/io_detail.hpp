@@ -33,6 +33,9 @@ inline bool has_extension(const std::filesystem::path& path,
 // Throws a FileError unless `path` names an existing regular file.
 void require_readable(const std::filesystem::path& path);
 
+// The whole file as bytes; FileError when it cannot be read.
+std::string read_all(const std::filesystem::path& path);
+
 // Copies the ABI's fixed-size NUL-terminated string field.
 void copy_name(char* dst, size_t size, const std::string& src);
 

@@ -24,15 +24,8 @@ using nlohmann::json;
 
 namespace {
 
-std::string read_all(const std::filesystem::path& path) {
-  io_detail::require_readable(path);
-  std::ifstream in(path, std::ios::binary);
-  if (!in) fail(path, "cannot open for reading");
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
-
 json parse(const std::filesystem::path& path) {
-  const std::string text = read_all(path);
+  const std::string text = io_detail::read_all(path);
   try {
     return json::parse(text);
   } catch (const json::parse_error& e) {
@@ -282,7 +275,7 @@ PacketRef read_text(PacketFactory& packets, uint64_t pool, const std::filesystem
       fail(path, "expected {\"text\": \"...\"} or a JSON string");
     }
   } else {
-    value = read_all(path);
+    value = io_detail::read_all(path);
     // A text file's conventional final newline is not part of the text.
     if (!value.empty() && value.back() == '\n') value.pop_back();
     if (!value.empty() && value.back() == '\r') value.pop_back();

@@ -216,12 +216,6 @@ PcdHeader parse_header(const std::filesystem::path& path, const std::string& tex
   return h;
 }
 
-std::string read_all(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) fail(path, "cannot open for reading");
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
-
 // Where each mapped field goes.
 struct Mapping {
   const PcdField* x = nullptr;
@@ -250,7 +244,7 @@ uint16_t ring_value(const std::filesystem::path& path, size_t line, double v) {
 
 PacketRef read_points(PacketFactory& packets, uint64_t pool, const std::filesystem::path& path) {
   io_detail::require_readable(path);
-  const std::string text = read_all(path);
+  const std::string text = io_detail::read_all(path);
   const PcdHeader h = parse_header(path, text);
 
   Mapping m;

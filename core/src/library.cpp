@@ -3,6 +3,8 @@
 // and detects duplicate ids (Registry); edit distance for "did you mean" suggestions.
 #include <saccade/host/library.hpp>
 
+#include "param_detail.hpp"
+
 #include <dlfcn.h>
 
 #include <algorithm>
@@ -61,13 +63,7 @@ std::string version_text(const saccade_version_t& v) {
 bool empty(const char* s) { return s == nullptr || *s == '\0'; }
 
 // Shortest text that reads back as the same double ("0.8", "1", "1e+30").
-std::string num(double v) {
-  if (std::isnan(v)) return "nan";
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  char buf[64];
-  auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
+using detail::num;
 
 std::string hex(uint32_t v) {
   char buf[16];
@@ -221,11 +217,7 @@ std::string range_text(const saccade_param_desc_t& p) {
   return "(-inf, inf)";
 }
 
-bool in_range(const saccade_param_desc_t& p, double v) {
-  if ((p.flags & SACCADE_PARAM_HAS_MIN) && v < p.min) return false;
-  if ((p.flags & SACCADE_PARAM_HAS_MAX) && v > p.max) return false;
-  return true;
-}
+using detail::in_range;
 
 const char* param_type_name(int32_t t) {
   switch (t) {

@@ -4,6 +4,8 @@
 #include <saccade/host/library.hpp>
 #include <saccade/host/params.hpp>
 
+#include "param_detail.hpp"
+
 #include <algorithm>
 #include <cctype>
 #include <charconv>
@@ -14,13 +16,7 @@ namespace saccade::host {
 
 namespace {
 
-std::string num(double v) {
-  if (std::isnan(v)) return "nan";
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  char buf[64];
-  auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
+using detail::num;
 
 std::string trim(const std::string& s) {
   size_t b = 0, e = s.size();
@@ -36,11 +32,7 @@ std::string lower(std::string s) {
 
 std::string quoted(const std::string& name) { return "param '" + name + "'"; }
 
-bool in_range(const saccade_param_desc_t& p, double v) {
-  if ((p.flags & SACCADE_PARAM_HAS_MIN) && v < p.min) return false;
-  if ((p.flags & SACCADE_PARAM_HAS_MAX) && v > p.max) return false;
-  return true;
-}
+using detail::in_range;
 
 // Parses a whole string as a finite double; "" on success, otherwise what is wrong.
 std::string parse_double(const std::string& raw, double& out) {

@@ -19,7 +19,7 @@ using namespace saccade::host;
 
 namespace {
 
-const Registry& test_registry() {
+const Registry& graph_registry() {
   static Registry registry = [] {
     Registry r;
     r.add_library(std::filesystem::path(SACCADE_TEST_PLUGIN_DIR) / ".." / "plugins_graph" / "libtest_graph.so");
@@ -70,8 +70,8 @@ RunOptions max_frames(uint64_t n) {
 
 TEST_CASE("runner: a chain delivers every packet with its source timestamp, in order") {
   GraphSpec g;
-  add_node(g, test_registry(), "count", "test.graph.counter", {{"count", "5"}, {"rate_hz", "10"}});
-  add_node(g, test_registry(), "double", "test.graph.passthrough", {{"gain", "2"}});
+  add_node(g, graph_registry(), "count", "test.graph.counter", {{"count", "5"}, {"rate_hz", "10"}});
+  add_node(g, graph_registry(), "double", "test.graph.passthrough", {{"gain", "2"}});
   add_edge(g, "count.value", "double.in");
   Runner runner(std::move(g));
   std::map<std::string, std::vector<Recorded>> out;
@@ -91,9 +91,9 @@ TEST_CASE("runner: a chain delivers every packet with its source timestamp, in o
 
 TEST_CASE("runner: window sync gives every packet in (t - span, t]") {
   GraphSpec g;
-  add_node(g, test_registry(), "video", "test.graph.counter", {{"count", "5"}, {"rate_hz", "10"}});
-  add_node(g, test_registry(), "audio", "test.graph.counter", {{"count", "20"}, {"rate_hz", "30"}});
-  add_node(g, test_registry(), "add", "test.graph.adder");
+  add_node(g, graph_registry(), "video", "test.graph.counter", {{"count", "5"}, {"rate_hz", "10"}});
+  add_node(g, graph_registry(), "audio", "test.graph.counter", {{"count", "20"}, {"rate_hz", "30"}});
+  add_node(g, graph_registry(), "add", "test.graph.adder");
   add_edge(g, "video.value", "add.a");
   EdgeSpec& e = add_edge(g, "audio.value", "add.b");
   e.sync = SyncPolicy::window;
@@ -124,11 +124,11 @@ TEST_CASE("runner: window sync gives every packet in (t - span, t]") {
 
 TEST_CASE("runner: exact sync matches equal timestamps only") {
   GraphSpec g;
-  add_node(g, test_registry(), "a", "test.graph.counter", {{"count", "4"}, {"rate_hz", "10"}});
-  add_node(g, test_registry(), "b", "test.graph.counter", {{"count", "8"}, {"rate_hz", "20"}, {"start_ns", "0"}});
-  add_node(g, test_registry(), "c", "test.graph.counter", {{"count", "8"}, {"rate_hz", "20"}, {"start_ns", "1"}});
-  add_node(g, test_registry(), "ab", "test.graph.adder");
-  add_node(g, test_registry(), "ac", "test.graph.adder");
+  add_node(g, graph_registry(), "a", "test.graph.counter", {{"count", "4"}, {"rate_hz", "10"}});
+  add_node(g, graph_registry(), "b", "test.graph.counter", {{"count", "8"}, {"rate_hz", "20"}, {"start_ns", "0"}});
+  add_node(g, graph_registry(), "c", "test.graph.counter", {{"count", "8"}, {"rate_hz", "20"}, {"start_ns", "1"}});
+  add_node(g, graph_registry(), "ab", "test.graph.adder");
+  add_node(g, graph_registry(), "ac", "test.graph.adder");
   add_edge(g, "a.value", "ab.a");
   add_edge(g, "b.value", "ab.b").sync = SyncPolicy::exact;
   add_edge(g, "a.value", "ac.a");
@@ -148,9 +148,9 @@ TEST_CASE("runner: exact sync matches equal timestamps only") {
 
 TEST_CASE("runner: latest with max_age, and a required input left empty skips the node") {
   GraphSpec g;
-  add_node(g, test_registry(), "slow", "test.graph.counter", {{"count", "2"}, {"rate_hz", "1"}});
-  add_node(g, test_registry(), "fast", "test.graph.counter", {{"count", "12"}, {"rate_hz", "10"}});
-  add_node(g, test_registry(), "add", "test.graph.adder").trigger = "b";
+  add_node(g, graph_registry(), "slow", "test.graph.counter", {{"count", "2"}, {"rate_hz", "1"}});
+  add_node(g, graph_registry(), "fast", "test.graph.counter", {{"count", "12"}, {"rate_hz", "10"}});
+  add_node(g, graph_registry(), "add", "test.graph.adder").trigger = "b";
   add_edge(g, "fast.value", "add.b");
   EdgeSpec& e = add_edge(g, "slow.value", "add.a");
   e.sync = SyncPolicy::latest;
@@ -173,8 +173,8 @@ TEST_CASE("runner: latest with max_age, and a required input left empty skips th
 
 TEST_CASE("runner: a delay edge feeds back the previous tick; without it the cycle is refused") {
   GraphSpec g;
-  add_node(g, test_registry(), "ptu", "test.graph.feedback_source", {{"count", "5"}});
-  add_node(g, test_registry(), "controller", "test.graph.passthrough", {{"offset", "1"}});
+  add_node(g, graph_registry(), "ptu", "test.graph.feedback_source", {{"count", "5"}});
+  add_node(g, graph_registry(), "controller", "test.graph.passthrough", {{"offset", "1"}});
   add_edge(g, "ptu.value", "controller.in");
   add_edge(g, "controller.out", "ptu.command").delay = 1;
   {
@@ -189,9 +189,9 @@ TEST_CASE("runner: a delay edge feeds back the previous tick; without it the cyc
   }
   // A filter loop without a delay.
   GraphSpec loop;
-  add_node(loop, test_registry(), "src", "test.graph.counter");
-  add_node(loop, test_registry(), "x", "test.graph.adder");
-  add_node(loop, test_registry(), "y", "test.graph.passthrough");
+  add_node(loop, graph_registry(), "src", "test.graph.counter");
+  add_node(loop, graph_registry(), "x", "test.graph.adder");
+  add_node(loop, graph_registry(), "y", "test.graph.passthrough");
   add_edge(loop, "src.value", "x.a");
   add_edge(loop, "x.sum", "y.in");
   add_edge(loop, "y.out", "x.b");
@@ -206,19 +206,19 @@ TEST_CASE("runner: a delay edge feeds back the previous tick; without it the cyc
 TEST_CASE("runner: replay outputs are identical for 1 and 4 threads") {
   auto run_with = [](uint32_t n) {
     GraphSpec g;
-    add_node(g, test_registry(), "src", "test.graph.counter", {{"count", "200"}, {"rate_hz", "30"}});
-    add_node(g, test_registry(), "aux", "test.graph.counter", {{"count", "90"}, {"rate_hz", "13"}});
+    add_node(g, graph_registry(), "src", "test.graph.counter", {{"count", "200"}, {"rate_hz", "30"}});
+    add_node(g, graph_registry(), "aux", "test.graph.counter", {{"count", "90"}, {"rate_hz", "13"}});
     for (int b = 0; b < 4; ++b) {
       const std::string n = "branch" + std::to_string(b);
-      add_node(g, test_registry(), n, "test.graph.passthrough", {{"gain", std::to_string(b + 1)}});
-      add_node(g, test_registry(), n + "_mix", "test.graph.adder");
+      add_node(g, graph_registry(), n, "test.graph.passthrough", {{"gain", std::to_string(b + 1)}});
+      add_node(g, graph_registry(), n + "_mix", "test.graph.adder");
       add_edge(g, "src.value", n + ".in");
       add_edge(g, n + ".out", n + "_mix.a");
       EdgeSpec& e = add_edge(g, "aux.value", n + "_mix.b");
       e.sync = b % 2 ? SyncPolicy::latest : SyncPolicy::window;
       e.span_ms = 200;
     }
-    add_node(g, test_registry(), "join", "test.graph.adder");
+    add_node(g, graph_registry(), "join", "test.graph.adder");
     add_edge(g, "branch0_mix.sum", "join.a");
     add_edge(g, "branch3_mix.sum", "join.b").sync = SyncPolicy::exact;
     Runner runner(std::move(g), threads(n));
@@ -237,11 +237,11 @@ TEST_CASE("runner: replay outputs are identical for 1 and 4 threads") {
 TEST_CASE("runner: after warm-up, more frames need no more pool buffers") {
   auto heap_after = [](int frames) {
     GraphSpec g;
-    add_node(g, test_registry(), "src", "test.graph.counter",
+    add_node(g, graph_registry(), "src", "test.graph.counter",
              {{"count", std::to_string(frames)}, {"width", "64"}, {"height", "48"}});
-    add_node(g, test_registry(), "fwd", "test.graph.image_forward");
-    add_node(g, test_registry(), "pass", "test.graph.passthrough");
-    add_node(g, test_registry(), "add", "test.graph.adder");
+    add_node(g, graph_registry(), "fwd", "test.graph.image_forward");
+    add_node(g, graph_registry(), "pass", "test.graph.passthrough");
+    add_node(g, graph_registry(), "add", "test.graph.adder");
     add_edge(g, "src.image", "fwd.image");
     add_edge(g, "src.value", "pass.in");
     add_edge(g, "pass.out", "add.a");
@@ -260,9 +260,9 @@ TEST_CASE("runner: after warm-up, more frames need no more pool buffers") {
 TEST_CASE("runner: live mode drops the oldest packets for a slow sink, memory stays bounded") {
   GraphSpec g;
   g.mode = Mode::live;
-  add_node(g, test_registry(), "src", "test.graph.counter",
+  add_node(g, graph_registry(), "src", "test.graph.counter",
            {{"count", "100"}, {"rate_hz", "1000"}, {"realtime", "true"}});
-  add_node(g, test_registry(), "sink", "test.graph.slow_sink", {{"sleep_ms", "20"}});
+  add_node(g, graph_registry(), "sink", "test.graph.slow_sink", {{"sleep_ms", "20"}});
   add_edge(g, "src.value", "sink.in").queue = 2;
   Runner runner(std::move(g));
   uint64_t most_live = 0;
@@ -287,9 +287,9 @@ TEST_CASE("runner: a node error stops the run, names the node, keeps what was wr
   std::filesystem::create_directories(dir);
   const auto file = dir / "error.jsonl";
   GraphSpec g;
-  add_node(g, test_registry(), "src", "test.graph.counter", {{"count", "10"}});
-  add_node(g, test_registry(), "boom", "test.graph.fail_at", {{"fail_at", "3"}});
-  add_node(g, test_registry(), "rec", "test.graph.jsonl_sink", {{"path", file.string()}});
+  add_node(g, graph_registry(), "src", "test.graph.counter", {{"count", "10"}});
+  add_node(g, graph_registry(), "boom", "test.graph.fail_at", {{"fail_at", "3"}});
+  add_node(g, graph_registry(), "rec", "test.graph.jsonl_sink", {{"path", file.string()}});
   add_edge(g, "src.value", "boom.in");
   add_edge(g, "boom.out", "rec.in");
   Runner runner(std::move(g));
@@ -308,8 +308,8 @@ TEST_CASE("runner: a node error stops the run, names the node, keeps what was wr
 
 TEST_CASE("runner: max_frames and request_stop end the run early and cleanly") {
   GraphSpec g;
-  add_node(g, test_registry(), "src", "test.graph.counter", {{"count", "0"}});
-  add_node(g, test_registry(), "pass", "test.graph.passthrough");
+  add_node(g, graph_registry(), "src", "test.graph.counter", {{"count", "0"}});
+  add_node(g, graph_registry(), "pass", "test.graph.passthrough");
   add_edge(g, "src.value", "pass.in");
   {
     Runner runner(g, max_frames(7));
@@ -340,8 +340,8 @@ TEST_CASE("runner: graphs that cannot run are refused with the node and port nam
     return "accepted";
   };
   GraphSpec g;
-  add_node(g, test_registry(), "src", "test.graph.counter");
-  add_node(g, test_registry(), "pass", "test.graph.passthrough");
+  add_node(g, graph_registry(), "src", "test.graph.counter");
+  add_node(g, graph_registry(), "pass", "test.graph.passthrough");
   GraphSpec bad_port = g;
   add_edge(bad_port, "src.valu", "pass.in");
   CHECK(refused(bad_port) == "edge src.valu -> pass.in: 'src' has no output 'valu' (outputs: value, image)");
@@ -350,9 +350,9 @@ TEST_CASE("runner: graphs that cannot run are refused with the node and port nam
   GraphSpec wrong_type = g;
   add_edge(wrong_type, "src.image", "pass.in");
   CHECK(refused(wrong_type) == "edge src.image -> pass.in: type saccade.image into an input of type saccade.vector");
-  CHECK_THROWS_WITH_AS(add_node(g, test_registry(), "x", "test.graph.countr"),
+  CHECK_THROWS_WITH_AS(add_node(g, graph_registry(), "x", "test.graph.countr"),
                        "node 'x': unknown plugin 'test.graph.countr' (did you mean 'test.graph.counter'?)",
                        GraphError);
-  CHECK_THROWS_WITH_AS(add_node(g, test_registry(), "x", "test.graph.counter", {{"rate_hz", "0"}}),
+  CHECK_THROWS_WITH_AS(add_node(g, graph_registry(), "x", "test.graph.counter", {{"rate_hz", "0"}}),
                        doctest::Contains("node 'x': param 'rate_hz'"), GraphError);
 }

@@ -13,7 +13,7 @@ using saccade::audio::Biquad;
 using saccade::audio::butterworth_sections;
 
 namespace {
-const char* kId = "saccade.audio.butterworth";
+const char* kButterworthId = "saccade.audio.butterworth";
 
 struct Design {
   int order;
@@ -24,7 +24,7 @@ struct Design {
 // Whole-signal output of a fresh node.
 std::vector<float> filter_once(Harness& h, const std::map<std::string, std::string>& params,
                                const std::vector<float>& x, uint32_t rate, uint32_t channels) {
-  auto node = h.make(kId, params);
+  auto node = h.make(kButterworthId, params);
   auto r = node->process({{h.audio(x, rate, channels)}}, 0);
   REQUIRE(r.status == SACCADE_OK);
   return samples_of(r.outputs[0]);
@@ -115,7 +115,7 @@ TEST_CASE("butterworth: filtering in blocks (or several packets per call) equals
   const auto x = noise(3000 * channels, 0.4, 3);
   const auto whole = filter_once(h, {}, x, rate, channels);
 
-  auto node = h.make(kId);
+  auto node = h.make(kButterworthId);
   std::vector<float> pieces;
   const size_t sizes[] = {1, 7, 100, 1023, 2, 500};
   size_t frame = 0, k = 0;
@@ -130,7 +130,7 @@ TEST_CASE("butterworth: filtering in blocks (or several packets per call) equals
   CHECK(pieces == whole);
 
   // Three packets in one call (the `window` sync policy) are one stream.
-  auto windowed = h.make(kId);
+  auto windowed = h.make(kButterworthId);
   auto split = [&](size_t a, size_t b) {
     return h.audio(std::vector<float>(x.begin() + long(a * channels),
                                       x.begin() + long(b * channels)),
@@ -171,7 +171,7 @@ TEST_CASE("butterworth: the response is that of a Butterworth: -3 dB at the cuto
 TEST_CASE("butterworth: a rate change redesigns the filter and clears the state") {
   Harness h;
   const auto a = noise(800 * 2, 0.2, 5), b = noise(900 * 2, 0.2, 6);
-  auto node = h.make(kId);
+  auto node = h.make(kButterworthId);
   node->process({{h.audio(a, 16000, 2)}}, 0);
   const auto after_change = samples_of(node->process({{h.audio(b, 44100, 2)}}, 0).outputs[0]);
   CHECK(after_change == filter_once(h, {}, b, 44100, 2));
@@ -184,7 +184,7 @@ TEST_CASE("butterworth: a rate change redesigns the filter and clears the state"
 TEST_CASE("butterworth: a cutoff at or above Nyquist is refused, naming the param, value and "
           "rate") {
   Harness h;
-  auto node = h.make(kId, {{"cutoff", "4000"}});
+  auto node = h.make(kButterworthId, {{"cutoff", "4000"}});
   try {
     node->process({{h.audio(std::vector<float>(64, 0.1f), 8000, 1)}}, 0);
     FAIL("a 4000 Hz cutoff at 8000 Hz was accepted");

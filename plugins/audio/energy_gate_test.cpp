@@ -9,7 +9,7 @@
 using namespace saccade::test;
 
 namespace {
-const char* kId = "saccade.audio.energy_gate";
+const char* kEnergyGateId = "saccade.audio.energy_gate";
 // 33 ms at 8 kHz = 264 frames.
 constexpr uint32_t kRate = 8000, kBuffer = 264;
 
@@ -34,7 +34,7 @@ std::vector<float> concat(const std::vector<std::vector<float>>& parts) {
 
 TEST_CASE("energy_gate: energy is the mean square over both channels, in dBFS too") {
   Harness h;
-  auto node = h.make(kId, {{"threshold", "0.02"}});
+  auto node = h.make(kEnergyGateId, {{"threshold", "0.02"}});
   auto r = node->process({{h.audio(stereo_buffer(0.1f, 0.2f), kRate, 2)}}, 0);
   REQUIRE(r.status == SACCADE_OK);
   const auto v = values_of(r.outputs[1]);
@@ -81,7 +81,7 @@ TEST_CASE("energy_gate: blocks of any size are re-chunked into 33 ms buffers wit
   for (uint32_t block : {1u, 37u, 100u, 263u, 264u, 265u, 1000u}) {
     CAPTURE(block);
     Harness h;
-    auto node = h.make(kId, {{"threshold", "0.002"}});
+    auto node = h.make(kEnergyGateId, {{"threshold", "0.002"}});
     std::vector<float> energies, flags, passing;
     std::vector<int64_t> stamps;
     const size_t frames = signal.size() / 2;
@@ -118,7 +118,7 @@ TEST_CASE("energy_gate: blocks of any size are re-chunked into 33 ms buffers wit
 TEST_CASE("energy_gate: one call completing several buffers reports the loudest and forwards "
           "every passing one") {
   Harness h;
-  auto node = h.make(kId, {{"threshold", "0.002"}});
+  auto node = h.make(kEnergyGateId, {{"threshold", "0.002"}});
   const auto quiet = stereo_buffer(0.01f, 0.01f), loud = stereo_buffer(0.3f, 0.3f),
              medium = stereo_buffer(0.1f, 0.1f);
   // Three packets in one call (the `window` sync policy), plus 10 frames that stay carried.
@@ -150,7 +150,7 @@ TEST_CASE("energy_gate: one call completing several buffers reports the loudest 
 TEST_CASE("energy_gate: calibration logs each buffer and suggests the 99th percentile + margin "
           "at stop") {
   Harness h;
-  auto node = h.make(kId, {{"calibrate", "true"}, {"margin_db", "3"}, {"buffer_ms", "2"}});
+  auto node = h.make(kEnergyGateId, {{"calibrate", "true"}, {"margin_db", "3"}, {"buffer_ms", "2"}});
   // 2 ms at 8 kHz = 16 frames; 200 mono buffers of magnitude k / 1000: energy k² · 1e-6.
   std::vector<float> signal;
   for (int k = 1; k <= 200; ++k)
@@ -180,7 +180,7 @@ TEST_CASE("energy_gate: calibration logs each buffer and suggests the 99th perce
 
 TEST_CASE("energy_gate: non-finite samples and empty audio") {
   Harness h;
-  auto node = h.make(kId);
+  auto node = h.make(kEnergyGateId);
   auto bad = stereo_buffer(0.1f, 0.1f);
   bad[7] = std::nanf("");
   CHECK_THROWS_WITH_AS(node->process({{h.audio(bad, kRate, 2)}}, 0),
@@ -191,7 +191,7 @@ TEST_CASE("energy_gate: non-finite samples and empty audio") {
         SACCADE_OK);
 
   // A failed call leaves no trace: its good first buffer is not counted by the calibration.
-  auto calibrating = h.make(kId, {{"calibrate", "true"}});
+  auto calibrating = h.make(kEnergyGateId, {{"calibrate", "true"}});
   CHECK_THROWS_AS(calibrating->process({{h.audio(concat({stereo_buffer(0.1f, 0.1f), bad}),
                                                  kRate, 2)}},
                                        0),

@@ -11,8 +11,8 @@
 using namespace saccade::test;
 
 namespace {
-const char* kId = "saccade.audio.itd_localizer";
-constexpr uint32_t kRate = 44100;
+const char* kItdLocalizerId = "saccade.audio.itd_localizer";
+constexpr uint32_t kItdRate = 44100;
 constexpr size_t kFrames = 1455;  // 33 ms at 44.1 kHz
 
 // Stereo frames: left = noise band-limited to `band_hz`, right = left delayed by `delay`
@@ -27,14 +27,14 @@ std::vector<float> delayed_noise(double delay, double band_hz = 8000, unsigned s
   cv::dft(x, spectrum, cv::DFT_COMPLEX_OUTPUT);
   cv::Mat delayed = spectrum.clone();
   for (int m = 0; m < n; ++m) {
-    const double f = (m <= n / 2 ? m : m - n) * double(kRate) / n;
+    const double f = (m <= n / 2 ? m : m - n) * double(kItdRate) / n;
     auto& s = spectrum.at<cv::Vec2d>(0, m);
     auto& d = delayed.at<cv::Vec2d>(0, m);
     if (std::abs(f) > band_hz || m == n / 2) {
       s = d = cv::Vec2d(0, 0);
       continue;
     }
-    const double phase = -2 * M_PI * f * delay / kRate;
+    const double phase = -2 * M_PI * f * delay / kItdRate;
     const double c = std::cos(phase), sn = std::sin(phase);
     d = cv::Vec2d(s[0] * c - s[1] * sn, s[0] * sn + s[1] * c);
   }
@@ -57,7 +57,7 @@ struct Result {
 
 Result localize(Harness& h, NodeInstance& node, const std::vector<float>& stereo,
                 std::vector<PacketRef> gate = {}) {
-  auto r = node.process({{h.audio(stereo, kRate, 2)}, gate}, 0);
+  auto r = node.process({{h.audio(stereo, kItdRate, 2)}, gate}, 0);
   REQUIRE(r.status == SACCADE_OK);
   const auto v = values_of(r.outputs[0]);
   REQUIRE(v.size() == 3);
@@ -77,19 +77,19 @@ int peak_column(const cv::Mat& bias) {
 
 // Far-field azimuth in degrees of a delay in samples.
 double azimuth_of(double delay, double spacing = 0.1475, double c = 343) {
-  return std::asin(delay / kRate * c / spacing) * 180 / M_PI;
+  return std::asin(delay / kItdRate * c / spacing) * 180 / M_PI;
 }
 }  // namespace
 
 TEST_CASE("itd_localizer: a fractional delay of band-limited noise is recovered within 0.1 "
           "sample, the azimuth by asin(ITD c / d)") {
   Harness h;
-  auto node = h.make(kId);
+  auto node = h.make(kItdLocalizerId);
   double worst = 0;
   for (double delay : {-17.6, -7.3, -2.5, 0.0, 0.25, 3.7, 12.4, 18.5}) {
     CAPTURE(delay);
     const Result r = localize(h, *node, delayed_noise(delay, 8000, unsigned(100 + delay * 10)));
-    const double lag = r.itd_us * 1e-6 * kRate;
+    const double lag = r.itd_us * 1e-6 * kItdRate;
     CHECK(std::abs(lag - delay) < 0.1);
     worst = std::max(worst, std::abs(lag - delay));
     CHECK(r.azimuth_deg == doctest::Approx(azimuth_of(lag)).epsilon(1e-4));
@@ -111,12 +111,12 @@ TEST_CASE("itd_localizer: left leads = positive azimuth; swapping the channel pa
     click[2 * (700 + k)] = v;          // left at 700
     click[2 * (705 + k) + 1] = v;      // right at 705
   }
-  auto node = h.make(kId);
+  auto node = h.make(kItdLocalizerId);
   const Result r = localize(h, *node, click);
-  CHECK(r.itd_us == doctest::Approx(5e6 / kRate).epsilon(1e-3));  // 113.4 us
+  CHECK(r.itd_us == doctest::Approx(5e6 / kItdRate).epsilon(1e-3));  // 113.4 us
   CHECK(r.azimuth_deg > 0);
   CHECK(r.azimuth_deg == doctest::Approx(azimuth_of(5)).epsilon(1e-3));  // 15.29 deg
-  auto swapped = h.make(kId, {{"left_channel", "1"}, {"right_channel", "0"}});
+  auto swapped = h.make(kItdLocalizerId, {{"left_channel", "1"}, {"right_channel", "0"}});
   CHECK(localize(h, *swapped, click).azimuth_deg ==
         doctest::Approx(-azimuth_of(5)).epsilon(1e-3));
 }
@@ -125,8 +125,8 @@ TEST_CASE("itd_localizer: the bias is a vertical Gaussian at the azimuth's colum
   Harness h;
   SUBCASE("hfov 90 deg, 30 deg left: x = 31.5 - 32 tan 30 = 13.02") {
     // spacing chosen so that a 10-sample delay is sin(a) = 0.5: d = 2 · 10 / 44100 · 343.
-    const std::string spacing = std::to_string(2 * 10.0 / kRate * 343);
-    auto node = h.make(kId, {{"hfov_deg", "90"}, {"spacing", spacing}, {"sigma", "3"}});
+    const std::string spacing = std::to_string(2 * 10.0 / kItdRate * 343);
+    auto node = h.make(kItdLocalizerId, {{"hfov_deg", "90"}, {"spacing", spacing}, {"sigma", "3"}});
     const Result left = localize(h, *node, delayed_noise(10));
     CHECK(left.azimuth_deg == doctest::Approx(30).epsilon(1e-3));
     CHECK(peak_column(left.bias) == 13);
@@ -142,7 +142,7 @@ TEST_CASE("itd_localizer: the bias is a vertical Gaussian at the azimuth's colum
   }
   SUBCASE("defaults (64 x 64, hfov 58 deg): 5 samples = 15.29 deg, x = 31.5 - 57.73 tan 15.29 "
           "= 15.72") {
-    auto node = h.make(kId);
+    auto node = h.make(kItdLocalizerId);
     const Result r = localize(h, *node, delayed_noise(5));
     CHECK(r.bias.cols == 64);
     CHECK(r.bias.rows == 64);
@@ -153,7 +153,7 @@ TEST_CASE("itd_localizer: the bias is a vertical Gaussian at the azimuth's colum
     CHECK(ahead.bias.at<float>(0, 31) > 0.98f);
   }
   SUBCASE("outside the field of view: zero map, azimuth still reported") {
-    auto node = h.make(kId, {{"width", "32"}, {"height", "8"}});
+    auto node = h.make(kItdLocalizerId, {{"width", "32"}, {"height", "8"}});
     const Result r = localize(h, *node, delayed_noise(15));  // asin(0.791) = 52.3 > 29 deg
     CHECK(r.azimuth_deg == doctest::Approx(azimuth_of(15)).epsilon(1e-2));
     CHECK(r.bias.cols == 32);
@@ -164,7 +164,7 @@ TEST_CASE("itd_localizer: the bias is a vertical Gaussian at the azimuth's colum
 
 TEST_CASE("itd_localizer: the gate input and min_confidence zero the map") {
   Harness h;
-  auto node = h.make(kId);
+  auto node = h.make(kItdLocalizerId);
   const auto sound = delayed_noise(4);
   CHECK(cv::countNonZero(localize(h, *node, sound, {h.vector({1, 0.1f, -10})}).bias) > 0);
   const Result gated = localize(h, *node, sound, {h.vector({0, 1e-6f, -60})});
@@ -173,7 +173,7 @@ TEST_CASE("itd_localizer: the gate input and min_confidence zero the map") {
   CHECK_THROWS_WITH_AS(localize(h, *node, sound, {h.vector({})}),
                        doctest::Contains("input 'gate': empty vector"),
                        saccade::host::NodeError);
-  auto strict = h.make(kId, {{"min_confidence", "0.5"}});
+  auto strict = h.make(kItdLocalizerId, {{"min_confidence", "0.5"}});
   // Independent noise on the two channels: low confidence, no map.
   auto unrelated = noise(2 * kFrames, 0.3, 9);
   const Result weak = localize(h, *strict, unrelated);
@@ -183,7 +183,7 @@ TEST_CASE("itd_localizer: the gate input and min_confidence zero the map") {
 
 TEST_CASE("itd_localizer: silence gives confidence 0, azimuth 0, a zero map and no NaN") {
   Harness h;
-  auto node = h.make(kId);
+  auto node = h.make(kItdLocalizerId);
   for (float level : {0.0f, 0.25f}) {  // a constant (DC offset) is silence too
     const Result r = localize(h, *node, std::vector<float>(2 * kFrames, level));
     CHECK(r.confidence == 0.0f);
@@ -200,11 +200,11 @@ TEST_CASE("itd_localizer: silence gives confidence 0, azimuth 0, a zero map and 
 
 TEST_CASE("itd_localizer: several packets in one call are one buffer") {
   Harness h;
-  auto node = h.make(kId);
+  auto node = h.make(kItdLocalizerId);
   const auto sound = delayed_noise(6.4);
   const Result whole = localize(h, *node, sound);
-  auto r = node->process({{h.audio(std::vector<float>(sound.begin(), sound.begin() + 1000), kRate, 2),
-                           h.audio(std::vector<float>(sound.begin() + 1000, sound.end()), kRate, 2)}},
+  auto r = node->process({{h.audio(std::vector<float>(sound.begin(), sound.begin() + 1000), kItdRate, 2),
+                           h.audio(std::vector<float>(sound.begin() + 1000, sound.end()), kItdRate, 2)}},
                          0);
   CHECK(values_of(r.outputs[0]) == std::vector<float>{whole.azimuth_deg, whole.confidence,
                                                       whole.itd_us});
@@ -212,18 +212,18 @@ TEST_CASE("itd_localizer: several packets in one call are one buffer") {
 
 TEST_CASE("itd_localizer: mono input and equal channel params are refused with a message") {
   Harness h;
-  auto node = h.make(kId);
-  CHECK_THROWS_WITH_AS(node->process({{h.audio(std::vector<float>(100, 0.1f), kRate, 1)}}, 0),
+  auto node = h.make(kItdLocalizerId);
+  CHECK_THROWS_WITH_AS(node->process({{h.audio(std::vector<float>(100, 0.1f), kItdRate, 1)}}, 0),
                        doctest::Contains("1 channel(s); the localizer reads channel 0 (left) and "
                                          "1 (right)"),
                        saccade::host::NodeError);
-  CHECK(contains(h.create_error(kId, {{"left_channel", "1"}, {"right_channel", "1"}}),
+  CHECK(contains(h.create_error(kItdLocalizerId, {{"left_channel", "1"}, {"right_channel", "1"}}),
                  "'left_channel' and 'right_channel' are both 1"));
 }
 
 TEST_CASE("itd_localizer: deterministic: two instances give identical bytes, call after call") {
   Harness h;
-  auto a = h.make(kId), b = h.make(kId);
+  auto a = h.make(kItdLocalizerId), b = h.make(kItdLocalizerId);
   for (double delay : {3.3, -8.1, 0.6}) {
     const auto sound = delayed_noise(delay);
     const Result ra = localize(h, *a, sound), rb = localize(h, *b, sound);

@@ -38,8 +38,7 @@
 namespace saccade::drivers {
 namespace {
 
-constexpr const char* kNode = "saccade.drivers.bumblebee";
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
+constexpr const char* kBumblebee = "saccade.drivers.bumblebee";
 constexpr double kBaseline = 0.12;
 constexpr double kHfovDeg = 66.0;
 
@@ -54,11 +53,11 @@ sim::PinholeCamera bumblebee_camera(int width, int height) {
 }
 
 void write_calibration(const std::string& path, const sim::PinholeCamera& c) {
-  io::create_parent_directories(path, std::string(kNode) + ": calibration");
+  io::create_parent_directories(path, std::string(kBumblebee) + ": calibration");
   cv::FileStorage fs;
   if (!fs.open(path, cv::FileStorage::WRITE | cv::FileStorage::FORMAT_YAML))
     throw Error(SACCADE_ERROR_IO,
-                std::string(kNode) + ": calibration '" + path + "': cannot write it");
+                std::string(kBumblebee) + ": calibration '" + path + "': cannot write it");
   const cv::Mat M = (cv::Mat_<double>(3, 3) << c.fx, 0, c.cx, 0, c.fy, c.cy, 0, 0, 1);
   const cv::Mat D = cv::Mat::zeros(1, 5, CV_64F);
   const cv::Mat R = cv::Mat::eye(3, 3, CV_64F);
@@ -79,16 +78,16 @@ sim::PinholeCamera read_calibration(const std::string& path) {
   try {
     fs.open(path, cv::FileStorage::READ);
   } catch (const cv::Exception& e) {
-    throw Error(SACCADE_ERROR_IO, std::string(kNode) + ": calibration '" + path +
+    throw Error(SACCADE_ERROR_IO, std::string(kBumblebee) + ": calibration '" + path +
                                       "': not an OpenCV YAML/XML file (" + e.what() + ")");
   }
   if (!fs.isOpened())
     throw Error(SACCADE_ERROR_IO,
-                std::string(kNode) + ": calibration '" + path + "': cannot open it");
+                std::string(kBumblebee) + ": calibration '" + path + "': cannot open it");
   cv::Mat M;
   fs["M1"] >> M;
   if (M.rows != 3 || M.cols != 3)
-    throw Error(SACCADE_ERROR_IO, std::string(kNode) + ": calibration '" + path +
+    throw Error(SACCADE_ERROR_IO, std::string(kBumblebee) + ": calibration '" + path +
                                       "': no 3x3 matrix 'M1' (the left camera matrix, as "
                                       "OpenCV's stereo_calib writes it)");
   M.convertTo(M, CV_64F);
@@ -136,7 +135,7 @@ class Bumblebee : public Node {
   }
 
   explicit Bumblebee(const Params& p)
-      : backend_(read_backend(p, kNode)),
+      : backend_(read_backend(p, kBumblebee)),
         mount_(p.get_string("mount")),
         noise_(p.get_bool("noise")),
         fps_(p.get_float("fps")),
@@ -145,13 +144,13 @@ class Bumblebee : public Node {
     camera_ = bumblebee_camera(small ? 320 : 640, small ? 240 : 480);
     const std::string calibration = p.get_path("calibration");
     if (backend_ == Backend::sim) {
-      scene_ = load_scene_for(p, kNode);
+      scene_ = load_scene_for(p, kBumblebee);
       clock_ = FrameClock(fps_, p.get_float("start"), p.get_float("end"), scene_.duration, loop_,
-                          kNode);
+                          kBumblebee);
       try {
         (void)sim::mount_pose(scene_, mount_, 0.0);
       } catch (const std::exception& e) {
-        throw std::invalid_argument(std::string(kNode) + ": " + e.what());
+        throw std::invalid_argument(std::string(kBumblebee) + ": " + e.what());
       }
       if (!calibration.empty()) write_calibration(calibration, camera_);
     } else {
@@ -205,32 +204,32 @@ class Bumblebee : public Node {
     const std::string left = p.get_path("left"), right = p.get_path("right");
     video_path_ = p.get_path("video");
     if (video_path_.empty() == (left.empty() || right.empty()))
-      throw std::invalid_argument(std::string(kNode) +
+      throw std::invalid_argument(std::string(kBumblebee) +
                                   ": backend 'file' needs either params 'left' and 'right' "
                                   "(image folders) or param 'video' (side by side), not both");
     const std::set<std::string> images = {".png", ".jpg", ".jpeg", ".bmp", ".ppm", ".tif", ".tiff"};
     if (!left.empty()) {
-      left_files_ = io::list_files(left, images, std::string(kNode) + ": left");
-      right_files_ = io::list_files(right, images, std::string(kNode) + ": right");
+      left_files_ = io::list_files(left, images, std::string(kBumblebee) + ": left");
+      right_files_ = io::list_files(right, images, std::string(kBumblebee) + ": right");
       if (left_files_.size() != right_files_.size())
-        throw Error(SACCADE_ERROR_IO, std::string(kNode) + ": left '" + left + "' holds " +
+        throw Error(SACCADE_ERROR_IO, std::string(kBumblebee) + ": left '" + left + "' holds " +
                                           std::to_string(left_files_.size()) + " images but right '" +
                                           right + "' " + std::to_string(right_files_.size()));
     } else {
       std::error_code ec;
       if (!fs::is_regular_file(video_path_, ec))
         throw Error(SACCADE_ERROR_IO,
-                    std::string(kNode) + ": video '" + video_path_ + "': no such file");
+                    std::string(kBumblebee) + ": video '" + video_path_ + "': no such file");
       open_video();
     }
     if (!p.get_path("truth").empty())
-      truth_ = read_records(p.get_path("truth"), "text", std::string(kNode) + ": truth");
+      truth_ = read_records(p.get_path("truth"), "text", std::string(kBumblebee) + ": truth");
   }
 
   void open_video() {
     video_.release();
     if (!video_.open(video_path_, cv::CAP_FFMPEG))
-      throw Error(SACCADE_ERROR_IO, std::string(kNode) + ": video '" + video_path_ +
+      throw Error(SACCADE_ERROR_IO, std::string(kBumblebee) + ": video '" + video_path_ +
                                         "': cannot open it as a video");
   }
 
@@ -246,7 +245,7 @@ class Bumblebee : public Node {
     cv::Mat m = cv::imread(file.string(), cv::IMREAD_COLOR);
     if (m.empty())
       throw Error(SACCADE_ERROR_IO,
-                  std::string(kNode) + ": '" + file.string() + "': cannot read it as an image");
+                  std::string(kBumblebee) + ": '" + file.string() + "': cannot read it as an image");
     return m;
   }
 
@@ -260,7 +259,7 @@ class Bumblebee : public Node {
     }
     if (!video_.read(side_by_side_)) return false;
     if (side_by_side_.cols % 2 != 0)
-      throw Error(SACCADE_ERROR_IO, std::string(kNode) + ": video '" + video_path_ +
+      throw Error(SACCADE_ERROR_IO, std::string(kBumblebee) + ": video '" + video_path_ +
                                         "': frames " + std::to_string(side_by_side_.cols) +
                                         " pixels wide cannot be split into two halves");
     const int half = side_by_side_.cols / 2;
@@ -280,7 +279,7 @@ class Bumblebee : public Node {
     const uint64_t i = frame_++;
     const int64_t ts = file_timestamp(passes_ + i);
     if (left_image_.size() != right_image_.size())
-      throw Error(SACCADE_ERROR_IO, std::string(kNode) + ": frame " + std::to_string(i) +
+      throw Error(SACCADE_ERROR_IO, std::string(kBumblebee) + ": frame " + std::to_string(i) +
                                         ": left and right images differ in size");
     sim::PinholeCamera cam = camera_;
     if (left_image_.cols != cam.width) {  // no calibration for this size: scale the model
@@ -296,7 +295,7 @@ class Bumblebee : public Node {
       const std::string& text = truth_[i].text;
       write_text(ctx, "truth", text, ts, mount_ + "_left");
       write_truth_objects(ctx, "truth_objects",
-                          parse_truth(text, std::string(kNode) + ": truth record " +
+                          parse_truth(text, std::string(kBumblebee) + ": truth record " +
                                                 std::to_string(i + 1)),
                           ts, mount_ + "_left");
     }

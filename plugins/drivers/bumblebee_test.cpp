@@ -10,12 +10,12 @@
 #include <opencv2/videoio.hpp>
 
 #include <cmath>
+#include <numbers>
 
 using namespace saccade::test;
 
 namespace {
 const char* kId = "saccade.drivers.bumblebee";
-constexpr double kPi = 3.14159265358979323846;
 }  // namespace
 
 TEST_CASE("bumblebee sim: sizes, intrinsics, timestamps; the calibration agrees with OpenCV") {
@@ -29,7 +29,7 @@ TEST_CASE("bumblebee sim: sizes, intrinsics, timestamps; the calibration agrees 
                              {"calibration", calibration.string()}});
     const auto calls = run_all(*node);
     REQUIRE(calls.size() == 3);
-    const double f = 0.5 * w / std::tan(33.0 * kPi / 180);
+    const double f = 0.5 * w / std::tan(33.0 * std::numbers::pi / 180);
     for (size_t i = 0; i < calls.size(); ++i)
       for (int side = 0; side < 2; ++side) {
         const saccade_image_t* im = calls[i][size_t(side)].image();
@@ -72,7 +72,7 @@ TEST_CASE("bumblebee sim: the right image is the left one shifted by f·b/Z on a
   cv::cvtColor(mat_of(calls[0][0]), left, cv::COLOR_BGR2GRAY);
   cv::cvtColor(mat_of(calls[0][1]), right, cv::COLOR_BGR2GRAY);
   // The far wall (x = 8, robot at x = 0.5): Z = 7.5 m straight ahead, disparity f·0.12/7.5.
-  const double f = 160.0 / std::tan(33.0 * kPi / 180);
+  const double f = 160.0 / std::tan(33.0 * std::numbers::pi / 180);
   const double expected = f * 0.12 / 7.5;
   // A patch of the wall between the crate (left) and the walker (right), below the ceiling
   // (which the camera at 1.3 m sees above row 77), matched along its rows by OpenCV.
@@ -150,6 +150,6 @@ TEST_CASE("bumblebee file: a side-by-side video is split into left and right hal
     CHECK(cv::norm(r, right, cv::NORM_L1) / r.total() / 3 < 4.0);
     CHECK(calls[i][1]->timestamp_ns == std::llround(i * 1e9 / 15));
     // No calibration: the 66° model (at 640×480) scaled to 64 pixels wide.
-    CHECK(calls[i][0].image()->intrinsics.fx == doctest::Approx(32.0 / std::tan(33.0 * kPi / 180)));
+    CHECK(calls[i][0].image()->intrinsics.fx == doctest::Approx(32.0 / std::tan(33.0 * std::numbers::pi / 180)));
   }
 }

@@ -15,6 +15,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <numbers>
 #include <optional>
 #include <string>
 #include <vector>
@@ -27,6 +28,8 @@ using io::set_frame_id;
 using json = nlohmann::json;
 using sim::Iso3;
 using sim::Vec3;
+
+inline constexpr double kDeg = std::numbers::pi / 180.0;
 
 enum class Backend { sim, file, device };
 

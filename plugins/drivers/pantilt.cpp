@@ -45,8 +45,7 @@
 namespace saccade::drivers {
 namespace {
 
-constexpr const char* kNode = "saccade.drivers.pantilt";
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
+constexpr const char* kPantilt = "saccade.drivers.pantilt";
 
 class PanTilt : public Node {
  public:
@@ -91,7 +90,7 @@ class PanTilt : public Node {
   }
 
   explicit PanTilt(const Params& p)
-      : backend_(read_backend(p, kNode)),
+      : backend_(read_backend(p, kPantilt)),
         mount_(p.get_string("mount")),
         noise_(p.get_bool("noise")),
         fps_(p.get_float("fps")),
@@ -105,13 +104,13 @@ class PanTilt : public Node {
         initial_pan_(p.get_float("initial_pan")),
         initial_tilt_(p.get_float("initial_tilt")) {
     if (pan_min_ > pan_max_ || tilt_min_ > tilt_max_)
-      throw std::invalid_argument(std::string(kNode) + ": pan_min (" + std::to_string(pan_min_) +
+      throw std::invalid_argument(std::string(kPantilt) + ": pan_min (" + std::to_string(pan_min_) +
                                   ") must not exceed pan_max (" + std::to_string(pan_max_) +
                                   "), nor tilt_min (" + std::to_string(tilt_min_) +
                                   ") tilt_max (" + std::to_string(tilt_max_) + ")");
     if (initial_pan_ < pan_min_ || initial_pan_ > pan_max_ || initial_tilt_ < tilt_min_ ||
         initial_tilt_ > tilt_max_)
-      throw std::invalid_argument(std::string(kNode) + ": initial_pan/initial_tilt (" +
+      throw std::invalid_argument(std::string(kPantilt) + ": initial_pan/initial_tilt (" +
                                   std::to_string(initial_pan_) + ", " +
                                   std::to_string(initial_tilt_) + ") lie outside the limits");
     const int w = int(p.get_int("width")), h = int(p.get_int("height"));
@@ -122,13 +121,13 @@ class PanTilt : public Node {
     camera_.cx = 0.5 * (w - 1);
     camera_.cy = 0.5 * (h - 1);
     if (backend_ == Backend::sim) {
-      scene_ = load_scene_for(p, kNode);
+      scene_ = load_scene_for(p, kPantilt);
       clock_ = FrameClock(fps_, p.get_float("start"), p.get_float("end"), scene_.duration, loop_,
-                          kNode);
+                          kPantilt);
       try {
         (void)sim::mount_pose(scene_, mount_, 0.0);
       } catch (const std::exception& e) {
-        throw std::invalid_argument(std::string(kNode) + ": " + e.what());
+        throw std::invalid_argument(std::string(kPantilt) + ": " + e.what());
       }
     } else {
       open_files(p);
@@ -196,7 +195,7 @@ class PanTilt : public Node {
   double clamp_axis(const char* axis, double value, double lo, double hi) const {
     const double c = std::clamp(value, lo, hi);
     if (c != value)
-      warn(std::string(kNode) + ": " + axis + " command " + std::to_string(value) +
+      warn(std::string(kPantilt) + ": " + axis + " command " + std::to_string(value) +
            " deg is beyond the limits [" + std::to_string(lo) + ", " + std::to_string(hi) +
            "]: clamped to " + std::to_string(c));
     return c;
@@ -248,27 +247,27 @@ class PanTilt : public Node {
   void open_files(const Params& p) {
     image_spec_ = p.get_path("image");
     if (image_spec_.empty())
-      throw std::invalid_argument(std::string(kNode) +
+      throw std::invalid_argument(std::string(kPantilt) +
                                   ": backend 'file' needs param 'image' (a video or an image folder)");
     std::error_code ec;
     if (fs::is_directory(image_spec_, ec) || io::has_wildcard(image_spec_))
       image_files_ = io::list_files(image_spec_, {".png", ".jpg", ".jpeg", ".bmp", ".ppm", ".tif", ".tiff"},
-                                    std::string(kNode) + ": image");
+                                    std::string(kPantilt) + ": image");
     else if (!fs::is_regular_file(image_spec_, ec))
-      throw Error(SACCADE_ERROR_IO, std::string(kNode) + ": image '" + image_spec_ +
+      throw Error(SACCADE_ERROR_IO, std::string(kPantilt) + ": image '" + image_spec_ +
                                         "': no such file or directory");
     else
       open_video();
     if (!p.get_path("states").empty())
-      states_ = read_records(p.get_path("states"), "vector", std::string(kNode) + ": states");
+      states_ = read_records(p.get_path("states"), "vector", std::string(kPantilt) + ": states");
     if (!p.get_path("truth").empty())
-      truth_ = read_records(p.get_path("truth"), "text", std::string(kNode) + ": truth");
+      truth_ = read_records(p.get_path("truth"), "text", std::string(kPantilt) + ": truth");
   }
 
   void open_video() {
     video_.release();
     if (!video_.open(image_spec_, cv::CAP_FFMPEG))
-      throw Error(SACCADE_ERROR_IO, std::string(kNode) + ": image '" + image_spec_ +
+      throw Error(SACCADE_ERROR_IO, std::string(kPantilt) + ": image '" + image_spec_ +
                                         "': cannot open it as a video (nor is it a folder)");
   }
 
@@ -302,7 +301,7 @@ class PanTilt : public Node {
       const std::string f = image_files_[i].string();
       frame_image_ = cv::imread(f, cv::IMREAD_COLOR);
       if (frame_image_.empty())
-        throw Error(SACCADE_ERROR_IO, std::string(kNode) + ": image '" + f +
+        throw Error(SACCADE_ERROR_IO, std::string(kPantilt) + ": image '" + f +
                                           "': cannot read it as an image");
     }
     sim::PinholeCamera cam = camera_;
@@ -333,7 +332,7 @@ class PanTilt : public Node {
       const std::string& text = truth_[i].text;
       write_text(ctx, "truth", text, ts, mount_);
       write_truth_objects(ctx, "truth_objects",
-                          parse_truth(text, std::string(kNode) + ": truth record " +
+                          parse_truth(text, std::string(kPantilt) + ": truth record " +
                                                 std::to_string(i + 1)),
                           ts, mount_);
     }

@@ -39,7 +39,7 @@
 namespace saccade::drivers {
 namespace {
 
-constexpr const char* kNode = "saccade.drivers.sick3d";
+constexpr const char* kSick3d = "saccade.drivers.sick3d";
 
 // An organized point cloud read from a PCD file: x, y, z and intensity per point.
 struct PcdCloud {
@@ -50,7 +50,7 @@ struct PcdCloud {
 PcdCloud read_pcd(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   auto fail = [&](const std::string& what) {
-    return Error(SACCADE_ERROR_IO, std::string(kNode) + ": '" + path + "': " + what);
+    return Error(SACCADE_ERROR_IO, std::string(kSick3d) + ": '" + path + "': " + what);
   };
   if (!in) throw fail("cannot open it");
   std::vector<std::string> fields;
@@ -169,7 +169,7 @@ class Sick3d : public Node {
   }
 
   explicit Sick3d(const Params& p)
-      : backend_(read_backend(p, kNode)),
+      : backend_(read_backend(p, kSick3d)),
         mount_(p.get_string("mount")),
         loop_(p.get_bool("loop")) {
     scanner_.points = std::stoi(p.get_enum_label("points"));
@@ -178,22 +178,22 @@ class Sick3d : public Node {
     scanner_.max_range = p.get_float("max_range");
     scanner_.noise = p.get_bool("noise");
     if (backend_ == Backend::sim) {
-      scene_ = load_scene_for(p, kNode);
+      scene_ = load_scene_for(p, kSick3d);
       clock_ = FrameClock(1.0 / scanner_.scan_time, p.get_float("start"), p.get_float("end"),
-                          scene_.duration, loop_, kNode);
+                          scene_.duration, loop_, kSick3d);
       try {
         (void)sim::mount_pose(scene_, mount_, 0.0);
       } catch (const std::exception& e) {
-        throw std::invalid_argument(std::string(kNode) + ": " + e.what());
+        throw std::invalid_argument(std::string(kSick3d) + ": " + e.what());
       }
     } else {
       const std::string pcd = p.get_path("pcd");
       if (pcd.empty())
-        throw std::invalid_argument(std::string(kNode) +
+        throw std::invalid_argument(std::string(kSick3d) +
                                     ": backend 'file' needs param 'pcd' (organized PCD scans)");
-      files_ = io::list_files(pcd, {".pcd"}, std::string(kNode) + ": pcd");
+      files_ = io::list_files(pcd, {".pcd"}, std::string(kSick3d) + ": pcd");
       if (!p.get_path("truth").empty())
-        truth_ = read_records(p.get_path("truth"), "text", std::string(kNode) + ": truth");
+        truth_ = read_records(p.get_path("truth"), "text", std::string(kSick3d) + ": truth");
     }
   }
 
@@ -251,7 +251,7 @@ class Sick3d : public Node {
     const std::string file = files_[i].string();
     const PcdCloud cloud = read_pcd(file);
     if (cloud.width != scanner_.points || cloud.height != scanner_.slices)
-      warn(std::string(kNode) + ": '" + file + "' is " + std::to_string(cloud.width) + " x " +
+      warn(std::string(kSick3d) + ": '" + file + "' is " + std::to_string(cloud.width) + " x " +
            std::to_string(cloud.height) + " (params points x slices say " +
            std::to_string(scanner_.points) + " x " + std::to_string(scanner_.slices) +
            "): the file's size is used");
@@ -282,7 +282,7 @@ class Sick3d : public Node {
       const std::string& text = truth_[i].text;
       write_text(ctx, "truth", text, ts, mount_);
       write_truth_objects(ctx, "truth_objects",
-                          parse_truth(text, std::string(kNode) + ": truth record " +
+                          parse_truth(text, std::string(kSick3d) + ": truth record " +
                                                 std::to_string(i + 1)),
                           ts, mount_);
     }

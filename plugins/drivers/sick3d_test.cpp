@@ -7,12 +7,12 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <numbers>
 
 using namespace saccade::test;
 
 namespace {
 const char* kId = "saccade.drivers.sick3d";
-constexpr double kPi = 3.14159265358979323846;
 enum { kRange, kReflectance, kPoints, kTruth, kObjects };
 }  // namespace
 
@@ -56,7 +56,7 @@ TEST_CASE("sick3d sim: sizes, organized points, timestamps, the range to the far
       }
     // Column 90 looks straight ahead; rows 104 and 105 are ±(60/209)° from the horizontal.
     // The far wall is at x = 8, the scanner at x = 0.5: 7.5 m / cos(tilt).
-    const double tilt = 60.0 / 209 * kPi / 180;
+    const double tilt = 60.0 / 209 * std::numbers::pi / 180;
     CHECK(range.at<float>(104, 90) == doctest::Approx(7.5 / std::cos(tilt)).epsilon(1e-4));
     CHECK(range.at<float>(105, 90) == doctest::Approx(7.5 / std::cos(tilt)).epsilon(1e-4));
     // The crate (x 2.7..3.3, y 0.9..1.5, 0.8 high) is to the left; its top is 0.1 m above the
@@ -66,7 +66,7 @@ TEST_CASE("sick3d sim: sizes, organized points, timestamps, the range to the far
     for (const auto& s : doc["solids"]) {
       if (s["id"] != "crate") continue;
       crate = true;
-      const double az_near = std::atan2(1.5, 2.2) * 180 / kPi;  // left edge of the near face
+      const double az_near = std::atan2(1.5, 2.2) * 180 / std::numbers::pi;  // left edge of the near face
       const double column = 90 - az_near * 180.0 / 180;         // 1 column per degree
       CHECK(s["box"][0].get<double>() == doctest::Approx(column).epsilon(2.0 / column));
       CHECK(s["box"][1].get<double>() < 104);

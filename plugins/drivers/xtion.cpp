@@ -42,8 +42,7 @@
 namespace saccade::drivers {
 namespace {
 
-constexpr const char* kNode = "saccade.drivers.xtion";
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
+constexpr const char* kXtion = "saccade.drivers.xtion";
 constexpr uint32_t kAudioRate = 44100;
 
 // The Xtion's color/depth camera model (OpenNI2: 58° × 45°).
@@ -89,21 +88,21 @@ class Xtion : public Node {
   }
 
   explicit Xtion(const Params& p)
-      : backend_(read_backend(p, kNode)),
+      : backend_(read_backend(p, kXtion)),
         mount_(p.get_string("mount")),
         microphones_(p.get_string("microphones")),
         noise_(p.get_bool("noise")),
         fps_(p.get_float("fps")),
         loop_(p.get_bool("loop")) {
     if (backend_ == Backend::sim) {
-      scene_ = load_scene_for(p, kNode);
+      scene_ = load_scene_for(p, kXtion);
       clock_ = FrameClock(fps_, p.get_float("start"), p.get_float("end"), scene_.duration, loop_,
-                          kNode);
+                          kXtion);
       try {
         (void)sim::mount_pose(scene_, mount_, 0.0);
         (void)sim::mount_pose(scene_, microphones_, 0.0);
       } catch (const std::exception& e) {
-        throw std::invalid_argument(std::string(kNode) + ": " + e.what());
+        throw std::invalid_argument(std::string(kXtion) + ": " + e.what());
       }
       camera_ = xtion_camera(640, 480);
     } else {
@@ -177,16 +176,16 @@ class Xtion : public Node {
     audio_path_ = p.get_path("audio");
     const std::string truth = p.get_path("truth");
     if (color_spec_.empty() && depth.empty())
-      throw std::invalid_argument(std::string(kNode) +
+      throw std::invalid_argument(std::string(kXtion) +
                                   ": backend 'file' needs param 'color' (a video or an image "
                                   "folder) or 'depth' (a folder of 16-bit PNGs), or both");
     std::error_code ec;
     if (!color_spec_.empty()) {
       if (fs::is_directory(color_spec_, ec) || io::has_wildcard(color_spec_)) {
         color_files_ = io::list_files(color_spec_, {".png", ".jpg", ".jpeg", ".bmp", ".ppm", ".tif", ".tiff"},
-                                      std::string(kNode) + ": color");
+                                      std::string(kXtion) + ": color");
       } else if (!fs::is_regular_file(color_spec_, ec)) {
-        throw Error(SACCADE_ERROR_IO, std::string(kNode) + ": color '" + color_spec_ +
+        throw Error(SACCADE_ERROR_IO, std::string(kXtion) + ": color '" + color_spec_ +
                                           "': no such file or directory");
       } else {
         color_video_ = true;
@@ -194,11 +193,11 @@ class Xtion : public Node {
     }
     if (!depth.empty())
       depth_files_ = io::list_files(depth, {".png", ".pgm", ".tif", ".tiff"},
-                                    std::string(kNode) + ": depth");
+                                    std::string(kXtion) + ": depth");
     if (!audio_path_.empty() && !fs::is_regular_file(audio_path_, ec))
       throw Error(SACCADE_ERROR_IO,
-                  std::string(kNode) + ": audio '" + audio_path_ + "': no such file");
-    if (!truth.empty()) truth_ = read_records(truth, "text", std::string(kNode) + ": truth");
+                  std::string(kXtion) + ": audio '" + audio_path_ + "': no such file");
+    if (!truth.empty()) truth_ = read_records(truth, "text", std::string(kXtion) + ": truth");
     rewind_files();
   }
 
@@ -212,7 +211,7 @@ class Xtion : public Node {
     if (color_video_) {
       video_.release();
       if (!video_.open(color_spec_, cv::CAP_FFMPEG))
-        throw Error(SACCADE_ERROR_IO, std::string(kNode) + ": color '" + color_spec_ +
+        throw Error(SACCADE_ERROR_IO, std::string(kXtion) + ": color '" + color_spec_ +
                                           "': cannot open it as a video (nor is it a folder)");
     }
     close_audio();
@@ -220,7 +219,7 @@ class Xtion : public Node {
       sound_info_ = SF_INFO{};
       sound_ = sf_open(audio_path_.c_str(), SFM_READ, &sound_info_);
       if (!sound_)
-        throw Error(SACCADE_ERROR_IO, std::string(kNode) + ": audio '" + audio_path_ +
+        throw Error(SACCADE_ERROR_IO, std::string(kXtion) + ": audio '" + audio_path_ +
                                           "': cannot read it as a sound file (" +
                                           sf_strerror(nullptr) + ")");
     }
@@ -255,12 +254,12 @@ class Xtion : public Node {
       const std::string f = color_files_[i].string();
       color_frame_ = cv::imread(f, cv::IMREAD_COLOR);
       if (color_frame_.empty())
-        throw Error(SACCADE_ERROR_IO, std::string(kNode) + ": color '" + f +
+        throw Error(SACCADE_ERROR_IO, std::string(kXtion) + ": color '" + f +
                                           "': cannot read it as an image");
     }
     if (!color_frame_.empty()) {
       if (color_frame_.type() != CV_8UC3)
-        throw Error(SACCADE_ERROR_IO, std::string(kNode) + ": color '" + color_spec_ +
+        throw Error(SACCADE_ERROR_IO, std::string(kXtion) + ": color '" + color_spec_ +
                                           "': frames of type " + cv::typeToString(color_frame_.type()) +
                                           " (expected 8-bit BGR)");
       write_image(ctx, "color", color_frame_, SACCADE_PIXEL_BGR8, ts, mount_)
@@ -271,7 +270,7 @@ class Xtion : public Node {
       depth_mm_ = cv::imread(f, cv::IMREAD_UNCHANGED);
       if (depth_mm_.empty() || depth_mm_.type() != CV_16UC1)
         throw Error(SACCADE_ERROR_IO,
-                    std::string(kNode) + ": depth '" + f + "': " +
+                    std::string(kXtion) + ": depth '" + f + "': " +
                         (depth_mm_.empty() ? std::string("cannot read it as an image")
                                            : "an image of type " + cv::typeToString(depth_mm_.type())) +
                         " (expected a 16-bit single-channel PNG in millimetres)");
@@ -296,7 +295,7 @@ class Xtion : public Node {
       const std::string& text = truth_[i].text;
       write_text(ctx, "truth", text, ts, mount_);
       write_truth_objects(ctx, "truth_objects",
-                          parse_truth(text, std::string(kNode) + ": truth record " +
+                          parse_truth(text, std::string(kXtion) + ": truth record " +
                                                 std::to_string(i + 1)),
                           ts, mount_);
     }

@@ -8,12 +8,12 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <numbers>
 
 using namespace saccade::test;
 
 namespace {
 const char* kId = "saccade.drivers.xtion";
-constexpr double kPi = 3.14159265358979323846;
 enum { kColor, kDepth, kAudio, kTruth, kObjects };
 }  // namespace
 
@@ -33,8 +33,8 @@ TEST_CASE("xtion sim: sizes, formats, intrinsics, timestamps, audio blocks, end 
     CHECK(color->height == 480);
     CHECK(color->format == SACCADE_PIXEL_BGR8);
     REQUIRE(color->has_intrinsics);
-    CHECK(color->intrinsics.fx == doctest::Approx(320.0 / std::tan(29.0 * kPi / 180)));
-    CHECK(color->intrinsics.fy == doctest::Approx(240.0 / std::tan(22.5 * kPi / 180)));
+    CHECK(color->intrinsics.fx == doctest::Approx(320.0 / std::tan(29.0 * std::numbers::pi / 180)));
+    CHECK(color->intrinsics.fy == doctest::Approx(240.0 / std::tan(22.5 * std::numbers::pi / 180)));
     CHECK(color->intrinsics.cx == doctest::Approx(319.5));
     CHECK(color->intrinsics.cy == doctest::Approx(239.5));
     const saccade_image_t* depth = out[kDepth].image();

@@ -12,7 +12,7 @@
 using namespace saccade::test;
 
 namespace {
-const char* kId = "saccade.eval.box_overlap";
+const char* kBoxOverlapId = "saccade.eval.box_overlap";
 using Boxes = std::vector<Harness::Box>;
 
 Harness::Box person(float x, float y, float w, float h, float visibility = 1) {
@@ -41,7 +41,7 @@ void check_scores(const std::vector<float>& s, double p, double r, double f, dou
 
 TEST_CASE("box_overlap: overlapping rectangles, hand-computed areas") {
   Harness h;
-  auto node = h.make(kId);
+  auto node = h.make(kBoxOverlapId);
   // 10x10 and 10x10 shifted by (5, 5): 25 px² in common.
   check_scores(score(h, *node, {found(0, 0, 10, 10)}, {person(5, 5, 10, 10)}), 0.25, 0.25, 0.25,
                25, 100, 100);
@@ -60,12 +60,12 @@ TEST_CASE("box_overlap: overlapping rectangles, hand-computed areas") {
 
 TEST_CASE("box_overlap: clipping to the frame, label and visibility filters") {
   Harness h;
-  auto node = h.make(kId);
+  auto node = h.make(kBoxOverlapId);
   // A 20x20 frame: the truth box 15..25 is clipped to 15..20 (25 px²).
   const PacketRef frame = h.map(cv::Mat(20, 20, CV_32F, cv::Scalar(0)));
   check_scores(score(h, *node, {found(10, 10, 10, 10)}, {person(15, 15, 10, 10)}, frame), 0.25,
                1, 0.4, 25, 100, 25);
-  auto sized = h.make(kId, {{"width", "20"}, {"height", "20"}});
+  auto sized = h.make(kBoxOverlapId, {{"width", "20"}, {"height", "20"}});
   check_scores(score(h, *sized, {found(10, 10, 10, 10)}, {person(15, 15, 10, 10)}), 0.25, 1,
                0.4, 25, 100, 25);
   // Unclipped without a frame size.
@@ -76,17 +76,17 @@ TEST_CASE("box_overlap: clipping to the frame, label and visibility filters") {
   check_scores(score(h, *node, {found(0, 0, 10, 10)},
                      {person(0, 0, 10, 5), {"chair", 0, 5, 10, 5}}),
                0.5, 1, 2.0 / 3, 50, 100, 50);
-  auto only_attention = h.make(kId, {{"detected_label", "attention"}});
+  auto only_attention = h.make(kBoxOverlapId, {{"detected_label", "attention"}});
   check_scores(score(h, *only_attention, {found(0, 0, 10, 10), {"other", 10, 0, 10, 10}},
                      {person(0, 0, 10, 10)}),
                1, 1, 1, 100, 100, 100);
-  auto any_truth = h.make(kId, {{"truth_label", ""}});
+  auto any_truth = h.make(kBoxOverlapId, {{"truth_label", ""}});
   check_scores(score(h, *any_truth, {found(0, 0, 10, 10)},
                      {person(0, 0, 10, 5), {"chair", 0, 5, 10, 5}}),
                1, 1, 1, 100, 100, 100);
 
   // A barely visible person is left out with min_visibility; one without the attribute stays.
-  auto visible = h.make(kId, {{"min_visibility", "0.1"}});
+  auto visible = h.make(kBoxOverlapId, {{"min_visibility", "0.1"}});
   check_scores(score(h, *visible, {found(0, 0, 10, 10)},
                      {person(0, 0, 10, 10, 0.05f), {"person", 20, 0, 10, 10}}),
                0, 0, 0, 0, 100, 100);
@@ -94,23 +94,23 @@ TEST_CASE("box_overlap: clipping to the frame, label and visibility filters") {
 
 TEST_CASE("box_overlap: empty frames follow the documented conventions") {
   Harness h;
-  auto node = h.make(kId);
+  auto node = h.make(kBoxOverlapId);
   check_scores(score(h, *node, {found(0, 0, 10, 5)}, {}), 0, 0, 0, 0, 50, 0);   // false alarm
   check_scores(score(h, *node, {}, {person(0, 0, 4, 10)}), 0, 0, 0, 0, 0, 40);  // miss
   check_scores(score(h, *node, {}, {}), 1, 1, 1, 0, 0, 0, 0);                   // skipped
   // Zero-sized boxes and boxes without the box flag count as nothing.
   Boxes degenerate = {found(3, 3, 0, 5)};
   check_scores(score(h, *node, degenerate, {}), 1, 1, 1, 0, 0, 0, 0);
-  auto perfect = h.make(kId, {{"empty_frames", "perfect"}});
+  auto perfect = h.make(kBoxOverlapId, {{"empty_frames", "perfect"}});
   check_scores(score(h, *perfect, {}, {}), 1, 1, 1, 0, 0, 0, 1);
-  CHECK(h.create_error(kId, {{"height", "480"}}).find("give both or neither") !=
+  CHECK(h.create_error(kBoxOverlapId, {{"height", "480"}}).find("give both or neither") !=
         std::string::npos);
 }
 
 TEST_CASE("box_overlap: summary JSON with micro and macro averages") {
   const fs::path file = scratch_dir("summary") / "summary.json";
   Harness h;
-  auto node = h.make(kId, {{"summary", file.string()}});
+  auto node = h.make(kBoxOverlapId, {{"summary", file.string()}});
   score(h, *node, {found(0, 0, 10, 10)}, {person(5, 5, 10, 10)});  // P = R = F = .25
   score(h, *node, {found(0, 0, 10, 5)}, {});                       // false alarm, det 50
   score(h, *node, {}, {person(0, 0, 4, 10)});                      // miss, truth 40
@@ -154,7 +154,7 @@ TEST_CASE("box_overlap: summary JSON with micro and macro averages") {
 
 TEST_CASE("box_overlap: a summary path that cannot be written is an error naming it") {
   Harness h;
-  auto node = h.make(kId, {{"summary", "/nonexistent-dir/summary.json"}});
+  auto node = h.make(kBoxOverlapId, {{"summary", "/nonexistent-dir/summary.json"}});
   try {
     node->stop();
     FAIL("expected an error");
@@ -166,7 +166,7 @@ TEST_CASE("box_overlap: a summary path that cannot be written is an error naming
 
 TEST_CASE("box_overlap: random integer boxes match pixel counts of rasterized unions") {
   Harness h;
-  auto node = h.make(kId, {{"width", "64"}, {"height", "48"}});
+  auto node = h.make(kBoxOverlapId, {{"width", "64"}, {"height", "48"}});
   std::mt19937 rng(7);
   std::uniform_int_distribution<int> pos(-10, 60), size(1, 30), count(0, 5);
   for (int trial = 0; trial < 50; ++trial) {

@@ -10,7 +10,7 @@ using namespace saccade::test;
 using saccade::host::NodeError;
 
 namespace {
-const char* kId = "saccade.image.resize";
+const char* kResizeId = "saccade.image.resize";
 }
 
 TEST_CASE("resize: matches cv::resize for every interpolation, odd sizes, padded strides") {
@@ -28,7 +28,7 @@ TEST_CASE("resize: matches cv::resize for every interpolation, odd sizes, padded
         CAPTURE(label);
         CAPTURE(saccade::format_name(format));
         CAPTURE(w);
-        auto node = h.make(kId, {{"width", std::to_string(w)},
+        auto node = h.make(kResizeId, {{"width", std::to_string(w)},
                                  {"height", std::to_string(hgt)},
                                  {"interpolation", label}},
                            32);
@@ -46,18 +46,18 @@ TEST_CASE("resize: matches cv::resize for every interpolation, odd sizes, padded
 
 TEST_CASE("resize: a zero side keeps the aspect ratio; both zero is refused at create") {
   Harness h;
-  auto by_width = h.make(kId, {{"width", "20"}, {"height", "0"}});
+  auto by_width = h.make(kResizeId, {{"width", "20"}, {"height", "0"}});
   PacketRef out = h.run(*by_width, h.image(random_mat(21, 40, CV_8UC1), SACCADE_PIXEL_GRAY8))[0];
   CHECK(out.image()->width == 20);
   CHECK(out.image()->height == 11);  // round(20 * 21 / 40) = round(10.5)
 
-  auto by_height = h.make(kId, {{"width", "0"}, {"height", "10"}});
+  auto by_height = h.make(kResizeId, {{"width", "0"}, {"height", "10"}});
   out = h.run(*by_height, h.image(random_mat(20, 30, CV_8UC1), SACCADE_PIXEL_GRAY8))[0];
   CHECK(out.image()->width == 15);
   CHECK(out.image()->height == 10);
 
   try {
-    h.make(kId, {{"width", "0"}, {"height", "0"}});
+    h.make(kResizeId, {{"width", "0"}, {"height", "0"}});
     FAIL("expected create to fail");
   } catch (const NodeError& e) {
     CHECK(std::string(e.what()).find("'width' and 'height' are both 0") != std::string::npos);
@@ -66,7 +66,7 @@ TEST_CASE("resize: a zero side keeps the aspect ratio; both zero is refused at c
 
 TEST_CASE("resize: depth is never blended across no-reading pixels") {
   Harness h;
-  auto node = h.make(kId, {{"width", "13"}, {"height", "9"}, {"interpolation", "linear"}});
+  auto node = h.make(kResizeId, {{"width", "13"}, {"height", "9"}, {"interpolation", "linear"}});
   cv::Mat mm(31, 29, CV_16UC1);
   for (int y = 0; y < mm.rows; ++y)
     for (int x = 0; x < mm.cols; ++x) mm.at<uint16_t>(y, x) = ((x + y) % 3 == 0) ? 0 : 2000;
@@ -87,7 +87,7 @@ TEST_CASE("resize: depth is never blended across no-reading pixels") {
 
 TEST_CASE("resize: intrinsics scale with the image; the same size forwards the packet") {
   Harness h;
-  auto node = h.make(kId, {{"width", "32"}, {"height", "24"}});
+  auto node = h.make(kResizeId, {{"width", "32"}, {"height", "24"}});
   PacketRef in = h.image(random_mat(48, 64, CV_8UC1), SACCADE_PIXEL_GRAY8);
   in.image()->has_intrinsics = 1;
   in.image()->intrinsics = {100.0, 90.0, 31.5, 23.5};

@@ -9,12 +9,12 @@
 using namespace saccade::test;
 
 namespace {
-const char* kId = "saccade.image.temporal_blend";
+const char* kTemporalBlendId = "saccade.image.temporal_blend";
 }
 
 TEST_CASE("temporal_blend: first frame is the reference, then alpha*x + (1-alpha)*ref") {
   Harness h;
-  auto node = h.make(kId, {{"alpha", "0.5"}});
+  auto node = h.make(kTemporalBlendId, {{"alpha", "0.5"}});
   const double expected[] = {100, 150, 75};
   const int frames[] = {100, 200, 0};
   for (int k = 0; k < 3; ++k) {
@@ -29,7 +29,7 @@ TEST_CASE("temporal_blend: first frame is the reference, then alpha*x + (1-alpha
 
 TEST_CASE("temporal_blend: matches a double-precision running average over random frames") {
   Harness h;
-  auto node = h.make(kId, {{"alpha", "0.8"}}, 16);
+  auto node = h.make(kTemporalBlendId, {{"alpha", "0.8"}}, 16);
   cv::Mat ref;
   for (int k = 0; k < 6; ++k) {
     const cv::Mat x = random_mat(19, 27, CV_8UC1, unsigned(k + 1));
@@ -46,7 +46,7 @@ TEST_CASE("temporal_blend: matches a double-precision running average over rando
 TEST_CASE("temporal_blend: color is grayscaled with cvtColor, or blended per channel") {
   Harness h;
   const cv::Mat rgb = random_mat(7, 9, CV_8UC3, 5);
-  auto gray = h.make(kId, {{"alpha", "0.8"}, {"grayscale", "true"}});
+  auto gray = h.make(kTemporalBlendId, {{"alpha", "0.8"}, {"grayscale", "true"}});
   cv::Mat g, expected;
   cv::cvtColor(rgb, g, cv::COLOR_RGB2GRAY);
   g.convertTo(expected, CV_32F);
@@ -54,7 +54,7 @@ TEST_CASE("temporal_blend: color is grayscaled with cvtColor, or blended per cha
   CHECK(out.image()->format == SACCADE_PIXEL_GRAY32F);
   CHECK(count_differences(mat_of(out), expected) == 0);
 
-  auto color = h.make(kId, {{"alpha", "0.5"}, {"grayscale", "false"}});
+  auto color = h.make(kTemporalBlendId, {{"alpha", "0.5"}, {"grayscale", "false"}});
   const cv::Mat a(2, 3, CV_8UC3, cv::Scalar(10, 20, 30)), b(2, 3, CV_8UC3, cv::Scalar(20, 40, 60));
   out = h.run(*color, h.image(a, SACCADE_PIXEL_BGR8))[0];
   CHECK(out.image()->format == SACCADE_PIXEL_BGR8);
@@ -65,7 +65,7 @@ TEST_CASE("temporal_blend: color is grayscaled with cvtColor, or blended per cha
 
 TEST_CASE("temporal_blend: depth holes keep the previous reference") {
   Harness h;
-  auto node = h.make(kId, {{"alpha", "0.2"}});
+  auto node = h.make(kTemporalBlendId, {{"alpha", "0.2"}});
   auto frame = [&](uint16_t a, uint16_t b) {
     const cv::Mat mm = (cv::Mat_<uint16_t>(1, 2) << a, b);
     PacketRef out = h.run(*node, h.image(mm, SACCADE_PIXEL_DEPTH16, 8))[0];
@@ -83,7 +83,7 @@ TEST_CASE("temporal_blend: depth holes keep the previous reference") {
   CHECK(r.at<float>(0, 1) == doctest::Approx(0.2 * 3.0 + 0.8 * 1.0));
 
   // DEPTH32F: NaN is the hole.
-  auto f32 = h.make(kId, {{"alpha", "0.5"}});
+  auto f32 = h.make(kTemporalBlendId, {{"alpha", "0.5"}});
   const float nan = std::numeric_limits<float>::quiet_NaN();
   h.run(*f32, h.image((cv::Mat_<float>(1, 2) << 1.0f, 2.0f), SACCADE_PIXEL_DEPTH32F));
   cv::Mat m = mat_of(
@@ -94,7 +94,7 @@ TEST_CASE("temporal_blend: depth holes keep the previous reference") {
 
 TEST_CASE("temporal_blend: reset and a size change restart from the current frame") {
   Harness h;
-  auto node = h.make(kId, {{"alpha", "0.5"}});
+  auto node = h.make(kTemporalBlendId, {{"alpha", "0.5"}});
   auto run = [&](int rows, int value) {
     return mat_of(h.run(*node, h.image(cv::Mat(rows, 4, CV_8UC1, cv::Scalar(value)),
                                        SACCADE_PIXEL_GRAY8))[0])
@@ -113,7 +113,7 @@ TEST_CASE("temporal_blend: reset and a size change restart from the current fram
 
 TEST_CASE("temporal_blend: alpha is declared in [0, 1]") {
   Harness h;
-  auto info = h.registry.find(kId);
+  auto info = h.registry.find(kTemporalBlendId);
   REQUIRE(info);
   saccade::host::ParamValues values(*info->descriptor);
   CHECK(values.set("alpha", "1.5").find("out of range") != std::string::npos);

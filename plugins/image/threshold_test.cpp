@@ -9,13 +9,13 @@
 using namespace saccade::test;
 
 namespace {
-const char* kId = "saccade.image.threshold";
+const char* kThresholdId = "saccade.image.threshold";
 }
 
 TEST_CASE("threshold: fixed value matches cv::threshold on GRAY8 and GRAY32F") {
   Harness h;
-  auto binary = h.make(kId, {{"mode", "fixed"}, {"value", "100"}, {"output", "binary"}});
-  auto keep = h.make(kId, {{"mode", "fixed"}, {"value", "100"}, {"output", "keep"}});
+  auto binary = h.make(kThresholdId, {{"mode", "fixed"}, {"value", "100"}, {"output", "binary"}});
+  auto keep = h.make(kThresholdId, {{"mode", "fixed"}, {"value", "100"}, {"output", "keep"}});
   const cv::Mat g8 = random_mat(21, 33, CV_8UC1, 9);
   cv::Mat expected;
   cv::threshold(g8, expected, 100, 255, cv::THRESH_BINARY);
@@ -36,7 +36,7 @@ TEST_CASE("threshold: fixed value matches cv::threshold on GRAY8 and GRAY32F") {
 
 TEST_CASE("threshold: relative to the maximum") {
   Harness h;
-  auto node = h.make(kId, {{"mode", "relative"}, {"fraction", "0.6"}});
+  auto node = h.make(kThresholdId, {{"mode", "relative"}, {"fraction", "0.6"}});
   const cv::Mat f = random_mat(17, 23, CV_32FC1, 4);
   double max = 0;
   cv::minMaxLoc(f, nullptr, &max);
@@ -47,7 +47,7 @@ TEST_CASE("threshold: relative to the maximum") {
                           expected) == 0);
 
   // Hand case on GRAY16, keeping values: max 1000, t = 600, strict comparison.
-  auto keep = h.make(kId, {{"mode", "relative"}, {"fraction", "0.6"}, {"output", "keep"}});
+  auto keep = h.make(kThresholdId, {{"mode", "relative"}, {"fraction", "0.6"}, {"output", "keep"}});
   const cv::Mat g16 = (cv::Mat_<uint16_t>(1, 4) << 1000, 600, 601, 5);
   PacketRef out = h.run(*keep, h.image(g16, SACCADE_PIXEL_GRAY16))[0];
   CHECK(out.image()->format == SACCADE_PIXEL_GRAY16);
@@ -65,7 +65,7 @@ TEST_CASE("threshold: relative to the maximum") {
 
 TEST_CASE("threshold: a color input is refused with the port and accepted formats") {
   Harness h;
-  auto node = h.make(kId);
+  auto node = h.make(kThresholdId);
   try {
     h.run(*node, h.image(random_mat(2, 2, CV_8UC3), SACCADE_PIXEL_RGB8));
     FAIL("expected an error");

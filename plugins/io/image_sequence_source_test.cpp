@@ -8,7 +8,7 @@
 using namespace saccade::test;
 
 namespace {
-const char* kId = "saccade.io.image_sequence_source";
+const char* kImageSequenceSourceId = "saccade.io.image_sequence_source";
 
 cv::Mat pattern(int rows, int cols, int type, int seed) {
   cv::Mat m(rows, cols, type);
@@ -27,7 +27,7 @@ TEST_CASE("image_sequence_source: a folder of BGR PNGs, in name order, at a fixe
   }
   write_text(dir / "notes.txt", "not an image extension: ignored");
   Harness h;
-  auto node = h.make(kId, {{"path", dir.string()}, {"fps", "4"}, {"frame_id", "left"}});
+  auto node = h.make(kImageSequenceSourceId, {{"path", dir.string()}, {"fps", "4"}, {"frame_id", "left"}});
   auto frames = h.drain(*node);
   REQUIRE(frames.size() == 3);
   for (int k = 0; k < 3; ++k) {
@@ -52,7 +52,7 @@ TEST_CASE("image_sequence_source: 16-bit depth PNGs by glob, timestamps from the
   }
   REQUIRE(cv::imwrite((dir / "color_5.png").string(), pattern(5, 7, CV_8UC3, 3)));
   Harness h;
-  auto node = h.make(kId, {{"path", (dir / "depth_*.png").string()}, {"timestamps", "name_ms"}});
+  auto node = h.make(kImageSequenceSourceId, {{"path", (dir / "depth_*.png").string()}, {"timestamps", "name_ms"}});
   auto frames = h.drain(*node);
   REQUIRE(frames.size() == 3);
   for (size_t k = 0; k < 3; ++k) {
@@ -68,7 +68,7 @@ TEST_CASE("image_sequence_source: loop keeps timestamps increasing; gray8 conver
   REQUIRE(cv::imwrite((dir / "f_100.png").string(), a));
   REQUIRE(cv::imwrite((dir / "f_200.png").string(), b));
   Harness h;
-  auto node = h.make(kId, {{"path", dir.string()}, {"timestamps", "name_ns"}, {"loop", "true"},
+  auto node = h.make(kImageSequenceSourceId, {{"path", dir.string()}, {"timestamps", "name_ns"}, {"loop", "true"},
                            {"format", "gray8"}});
   std::vector<int64_t> stamps;
   cv::Mat expected;
@@ -87,22 +87,22 @@ TEST_CASE("image_sequence_source: bad paths and files give messages naming them"
   const fs::path dir = scratch_dir("seq_bad");
   Harness h;
   const std::string missing = (dir / "nothing_here").string();
-  CHECK(contains(h.create_error(kId, {{"path", missing}}),
+  CHECK(contains(h.create_error(kImageSequenceSourceId, {{"path", missing}}),
                  "'" + missing + "': no such file or directory"));
-  CHECK(contains(h.create_error(kId, {{"path", dir.string()}}),
+  CHECK(contains(h.create_error(kImageSequenceSourceId, {{"path", dir.string()}}),
                  "the folder holds no file ending in"));
-  CHECK(contains(h.create_error(kId, {{"path", (dir / "*.png").string()}}),
+  CHECK(contains(h.create_error(kImageSequenceSourceId, {{"path", (dir / "*.png").string()}}),
                  "no file matches the pattern"));
 
   REQUIRE(cv::imwrite((dir / "frame.png").string(), pattern(2, 2, CV_8UC1, 1)));
-  CHECK(contains(h.create_error(kId, {{"path", dir.string()}, {"timestamps", "name_ns"}}),
+  CHECK(contains(h.create_error(kImageSequenceSourceId, {{"path", dir.string()}, {"timestamps", "name_ns"}}),
                  (dir / "frame.png").string() + "': timestamps = name_ns needs digits"));
 
   // A 16-bit file asked for as gray8; a file with an image extension that is not an image.
   const fs::path deep = dir / "deep";
   fs::create_directories(deep);
   REQUIRE(cv::imwrite((deep / "d1.png").string(), pattern(2, 2, CV_16UC1, 1)));
-  auto node = h.make(kId, {{"path", deep.string()}, {"format", "gray8"}});
+  auto node = h.make(kImageSequenceSourceId, {{"path", deep.string()}, {"format", "gray8"}});
   try {
     node->process({}, 0);
     FAIL("expected an error");
@@ -113,7 +113,7 @@ TEST_CASE("image_sequence_source: bad paths and files give messages naming them"
   const fs::path fake = dir / "fake";
   fs::create_directories(fake);
   write_text(fake / "x1.png", "not a png");
-  auto broken = h.make(kId, {{"path", fake.string()}});
+  auto broken = h.make(kImageSequenceSourceId, {{"path", fake.string()}});
   try {
     broken->process({}, 0);
     FAIL("expected an error");

@@ -12,7 +12,7 @@
 using namespace saccade::test;
 
 namespace {
-const char* kId = "saccade.io.image_writer";
+const char* kImageWriterId = "saccade.io.image_writer";
 
 // Like the harness's random_mat, but floats in [-5, 5): the writers must keep signs and values
 // beyond 1.
@@ -28,7 +28,7 @@ cv::Mat random_image(int rows, int cols, int type, int seed) {
 TEST_CASE("image_writer: numbered PNGs in a new folder, 8-bit and 16-bit, read back exactly") {
   const fs::path dir = scratch_dir("writer_png");
   Harness h;
-  auto node = h.make(kId, {{"path", (dir / "a/b/img_{index:04}.png").string()}});
+  auto node = h.make(kImageWriterId, {{"path", (dir / "a/b/img_{index:04}.png").string()}});
   const cv::Mat bgr = random_image(6, 9, CV_8UC3, 1), depth = random_image(6, 9, CV_16UC1, 2);
   node->process({{h.image(bgr, SACCADE_PIXEL_BGR8, 8)}}, 0);
   node->process({{h.image(depth, SACCADE_PIXEL_DEPTH16, 8)}}, 0);
@@ -38,7 +38,7 @@ TEST_CASE("image_writer: numbered PNGs in a new folder, 8-bit and 16-bit, read b
   CHECK(max_difference(back1, depth) == 0);
 
   // RGB8 is written in the file's BGR order; printf-style pattern; timestamp placeholder.
-  auto rgb_node = h.make(kId, {{"path", (dir / "rgb_%03d_{timestamp_ns}.png").string()}});
+  auto rgb_node = h.make(kImageWriterId, {{"path", (dir / "rgb_%03d_{timestamp_ns}.png").string()}});
   const cv::Mat rgb = random_image(3, 4, CV_8UC3, 3);
   rgb_node->process({{h.image(rgb, SACCADE_PIXEL_RGB8, 8, 1234)}}, 0);
   cv::Mat expected;
@@ -51,11 +51,11 @@ TEST_CASE("image_writer: float maps as TIFF and EXR keep their values") {
   const fs::path dir = scratch_dir("writer_float");
   Harness h;
   const cv::Mat map = random_image(5, 8, CV_32FC1, 4);
-  auto tiff = h.make(kId, {{"path", (dir / "map_{index}.tiff").string()}});
+  auto tiff = h.make(kImageWriterId, {{"path", (dir / "map_{index}.tiff").string()}});
   tiff->process({{h.image(map, SACCADE_PIXEL_GRAY32F, 8)}}, 0);
   CHECK(max_difference(cv::imread((dir / "map_0.tiff").string(), cv::IMREAD_UNCHANGED), map) ==
         0);
-  auto exr = h.make(kId, {{"path", (dir / "depth_{index}.exr").string()}});
+  auto exr = h.make(kImageWriterId, {{"path", (dir / "depth_{index}.exr").string()}});
   exr->process({{h.image(map, SACCADE_PIXEL_DEPTH32F, 8)}}, 0);
   CHECK(max_difference(cv::imread((dir / "depth_0.exr").string(), cv::IMREAD_UNCHANGED), map) ==
         0);
@@ -65,14 +65,14 @@ TEST_CASE("image_writer: bad patterns, extensions and folders give messages nami
   const fs::path dir = scratch_dir("writer_bad");
   Harness h;
   const std::string fixed = (dir / "frame.png").string();
-  CHECK(contains(h.create_error(kId, {{"path", fixed}}),
+  CHECK(contains(h.create_error(kImageWriterId, {{"path", fixed}}),
                  "path pattern '" + fixed + "' has no number placeholder"));
-  CHECK(contains(h.create_error(kId, {{"path", (dir / "f_{frame}.png").string()}}),
+  CHECK(contains(h.create_error(kImageWriterId, {{"path", (dir / "f_{frame}.png").string()}}),
                  "unknown placeholder '{frame}'"));
-  CHECK(contains(h.create_error(kId, {{"path", (dir / "f_{index}.gif").string()}}),
+  CHECK(contains(h.create_error(kImageWriterId, {{"path", (dir / "f_{index}.gif").string()}}),
                  "unknown image extension '.gif'"));
 
-  auto jpeg = h.make(kId, {{"path", (dir / "f_{index}.jpg").string()}});
+  auto jpeg = h.make(kImageWriterId, {{"path", (dir / "f_{index}.jpg").string()}});
   try {
     jpeg->process({{h.image(random_image(2, 2, CV_32FC1, 1), SACCADE_PIXEL_GRAY32F, 8)}}, 0);
     FAIL("expected an error");
@@ -86,7 +86,7 @@ TEST_CASE("image_writer: bad patterns, extensions and folders give messages nami
     const fs::path locked = dir / "locked";
     fs::create_directories(locked);
     chmod(locked.c_str(), 0500);
-    auto node = h.make(kId, {{"path", (locked / "sub/f_{index}.png").string()}});
+    auto node = h.make(kImageWriterId, {{"path", (locked / "sub/f_{index}.png").string()}});
     try {
       node->process({{h.image(random_image(2, 2, CV_8UC1, 1), SACCADE_PIXEL_GRAY8, 8)}}, 0);
       FAIL("expected an error");
@@ -98,7 +98,7 @@ TEST_CASE("image_writer: bad patterns, extensions and folders give messages nami
   }
   // A folder where a file is: creating it fails for root too.
   write_text(dir / "plain", "a file");
-  auto blocked = h.make(kId, {{"path", (dir / "plain/f_{index}.png").string()}});
+  auto blocked = h.make(kImageWriterId, {{"path", (dir / "plain/f_{index}.png").string()}});
   try {
     blocked->process({{h.image(random_image(2, 2, CV_8UC1, 1), SACCADE_PIXEL_GRAY8, 8)}}, 0);
     FAIL("expected an error");

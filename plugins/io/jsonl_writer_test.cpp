@@ -11,7 +11,7 @@ using namespace saccade::test;
 using nlohmann::json;
 
 namespace {
-const char* kId = "saccade.io.jsonl_writer";
+const char* kJsonlWriterId = "saccade.io.jsonl_writer";
 
 std::vector<json> read_lines(const fs::path& file) {
   std::ifstream in(file);
@@ -32,7 +32,7 @@ TEST_CASE("jsonl_writer: objects, vectors and text, one flushed line per packet"
   const fs::path dir = scratch_dir("jsonl");
   const fs::path file = dir / "logs/run.jsonl";
   Harness h;
-  auto node = h.make(kId, {{"path", file.string()}});
+  auto node = h.make(kJsonlWriterId, {{"path", file.string()}});
 
   PacketRef objects = h.packets->objects(1, 4);
   objects->timestamp_ns = 1500;
@@ -87,11 +87,11 @@ TEST_CASE("jsonl_writer: objects, vectors and text, one flushed line per packet"
   node->process({{}, {}, {text}}, 3000);
   node->stop();
   CHECK(read_lines(file).size() == 4);
-  auto fresh = h.make(kId, {{"path", file.string()}});
+  auto fresh = h.make(kJsonlWriterId, {{"path", file.string()}});
   fresh->process({{}, {}, {text}}, 0);
   fresh->stop();
   CHECK(read_lines(file).size() == 1);
-  auto appending = h.make(kId, {{"path", file.string()}, {"append", "true"}});
+  auto appending = h.make(kJsonlWriterId, {{"path", file.string()}, {"append", "true"}});
   appending->process({{}, {}, {text}}, 0);
   appending->stop();
   CHECK(read_lines(file).size() == 2);
@@ -102,7 +102,7 @@ TEST_CASE("jsonl_writer: an unwritable path is refused at start, naming it") {
   write_text(dir / "plain", "a file");
   Harness h;
   try {
-    h.make(kId, {{"path", (dir / "plain/run.jsonl").string()}});
+    h.make(kJsonlWriterId, {{"path", (dir / "plain/run.jsonl").string()}});
     FAIL("expected an error");
   } catch (const saccade::host::NodeError& e) {
     CHECK(e.status() == SACCADE_ERROR_IO);
@@ -110,7 +110,7 @@ TEST_CASE("jsonl_writer: an unwritable path is refused at start, naming it") {
   }
   fs::create_directories(dir / "folder.jsonl");
   try {
-    h.make(kId, {{"path", (dir / "folder.jsonl").string()}});
+    h.make(kJsonlWriterId, {{"path", (dir / "folder.jsonl").string()}});
     FAIL("expected an error");
   } catch (const saccade::host::NodeError& e) {
     CHECK(contains(e.what(), "cannot open '" + (dir / "folder.jsonl").string() +

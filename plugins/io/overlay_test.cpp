@@ -10,7 +10,7 @@
 using namespace saccade::test;
 
 namespace {
-const char* kId = "saccade.io.overlay";
+const char* kOverlayId = "saccade.io.overlay";
 
 PacketRef objects_with_box(Harness& h, float x, float y, float w, float hgt, bool ellipse) {
   PacketRef p = h.packets->objects(h.next_pool++, 2);
@@ -38,7 +38,7 @@ cv::Vec3b colormap_color(int value, int map) {
 
 TEST_CASE("overlay: a box edge has the box color, its inside keeps the image; gray → BGR") {
   Harness h;
-  auto node = h.make(kId, {{"color", "[10, 20, 250]"}, {"thickness", "1"}, {"labels", "false"},
+  auto node = h.make(kOverlayId, {{"color", "[10, 20, 250]"}, {"thickness", "1"}, {"labels", "false"},
                            {"scores", "false"}});
   const cv::Mat gray(40, 50, CV_8UC1, cv::Scalar(77));
   auto out = node->process({{h.image(gray, SACCADE_PIXEL_GRAY8, 8)},
@@ -58,7 +58,7 @@ TEST_CASE("overlay: a box edge has the box color, its inside keeps the image; gr
 
 TEST_CASE("overlay: an `ellipse` attribute draws the inscribed ellipse, not the box") {
   Harness h;
-  auto node = h.make(kId, {{"thickness", "1"}, {"labels", "false"}, {"scores", "false"}});
+  auto node = h.make(kOverlayId, {{"thickness", "1"}, {"labels", "false"}, {"scores", "false"}});
   const cv::Mat bgr(40, 40, CV_8UC3, cv::Scalar(0, 0, 0));
   // Box 5..25 x 5..25: inscribed circle centred at (15, 15), radius 10.
   auto out = node->process({{h.image(bgr, SACCADE_PIXEL_BGR8, 8)},
@@ -74,7 +74,7 @@ TEST_CASE("overlay: an `ellipse` attribute draws the inscribed ellipse, not the 
 
 TEST_CASE("overlay: the heat map blend matches a hand computation") {
   Harness h;
-  auto node = h.make(kId, {{"alpha", "0.25"}, {"colormap", "jet"}});
+  auto node = h.make(kOverlayId, {{"alpha", "0.25"}, {"colormap", "jet"}});
   const cv::Mat image(1, 3, CV_8UC3, cv::Scalar(100, 150, 200));
   // Map values 2, 4, 6 normalize to 0, 127.5 → 128 (rounded), 255.
   const cv::Mat map = (cv::Mat_<float>(1, 3) << 2.0f, 4.0f, 6.0f);
@@ -96,7 +96,7 @@ TEST_CASE("overlay: the heat map blend matches a hand computation") {
 
 TEST_CASE("overlay: a smaller map is resized to the image; labels are drawn in the color") {
   Harness h;
-  auto node = h.make(kId, {{"alpha", "1"}, {"colormap", "hot"}});
+  auto node = h.make(kOverlayId, {{"alpha", "1"}, {"colormap", "hot"}});
   const cv::Mat image(20, 20, CV_8UC3, cv::Scalar(0, 0, 0));
   const cv::Mat map(5, 5, CV_32FC1, cv::Scalar(3.0f));  // constant → level 0 everywhere
   auto out = node->process({{h.image(image, SACCADE_PIXEL_BGR8, 8)}, {},
@@ -106,7 +106,7 @@ TEST_CASE("overlay: a smaller map is resized to the image; labels are drawn in t
   REQUIRE(m.size() == cv::Size(20, 20));
   CHECK(m.at<cv::Vec3b>(19, 19) == colormap_color(0, cv::COLORMAP_HOT));
 
-  auto labelled = h.make(kId, {{"color", "[255, 0, 0]"}});
+  auto labelled = h.make(kOverlayId, {{"color", "[255, 0, 0]"}});
   const cv::Mat big(60, 80, CV_8UC3, cv::Scalar(0, 0, 0));
   const cv::Mat drawn = mat_of(labelled->process({{h.image(big, SACCADE_PIXEL_BGR8, 8)},
                                                   {objects_with_box(h, 10, 30, 40, 20, false)},
@@ -121,7 +121,7 @@ TEST_CASE("overlay: a smaller map is resized to the image; labels are drawn in t
 
 TEST_CASE("overlay: a map that is not GRAY32F is refused naming the port") {
   Harness h;
-  auto node = h.make(kId);
+  auto node = h.make(kOverlayId);
   try {
     node->process({{h.image(cv::Mat(2, 2, CV_8UC3, cv::Scalar(0)), SACCADE_PIXEL_BGR8, 8)}, {},
                    {h.image(cv::Mat(2, 2, CV_8UC1, cv::Scalar(0)), SACCADE_PIXEL_GRAY8, 8)}},

@@ -11,7 +11,7 @@
 using namespace saccade::test;
 
 namespace {
-const char* kId = "saccade.io.pcd_source";
+const char* kPcdSourceId = "saccade.io.pcd_source";
 
 float field(const saccade_points_t& p, uint32_t k, uint32_t offset) {
   float v;
@@ -34,7 +34,7 @@ TEST_CASE("pcd_source: unorganized XYZI clouds in ascii and binary, in order, at
   REQUIRE(pcl::io::savePCDFileASCII((dir / "a_0.pcd").string(), cloud) == 0);
   REQUIRE(pcl::io::savePCDFileBinary((dir / "a_1.pcd").string(), cloud) == 0);
   Harness h;
-  auto node = h.make(kId, {{"path", dir.string()}, {"fps", "5"}, {"frame_id", "velo"}});
+  auto node = h.make(kPcdSourceId, {{"path", dir.string()}, {"fps", "5"}, {"frame_id", "velo"}});
   auto clouds = h.drain(*node);
   REQUIRE(clouds.size() == 2);
   for (size_t c = 0; c < 2; ++c) {
@@ -70,7 +70,7 @@ TEST_CASE("pcd_source: an organized XYZRGB cloud keeps its shape, NaN points and
   cloud.is_dense = false;
   REQUIRE(pcl::io::savePCDFileBinary((dir / "scan_1700.pcd").string(), cloud) == 0);
   Harness h;
-  auto node = h.make(kId, {{"path", (dir / "scan_*.pcd").string()}, {"timestamps", "name_us"}});
+  auto node = h.make(kPcdSourceId, {{"path", (dir / "scan_*.pcd").string()}, {"timestamps", "name_us"}});
   auto clouds = h.drain(*node);
   REQUIRE(clouds.size() == 1);
   const saccade_points_t* p = clouds[0].points();
@@ -95,10 +95,10 @@ TEST_CASE("pcd_source: missing paths and broken files give messages naming them"
   const fs::path dir = scratch_dir("pcd_bad");
   Harness h;
   const std::string missing = (dir / "none.pcd").string();
-  CHECK(contains(h.create_error(kId, {{"path", missing}}),
+  CHECK(contains(h.create_error(kPcdSourceId, {{"path", missing}}),
                  "'" + missing + "': no such file or directory"));
   write_text(dir / "broken.pcd", "this is no point cloud\n");
-  auto node = h.make(kId, {{"path", (dir / "broken.pcd").string()}});
+  auto node = h.make(kPcdSourceId, {{"path", (dir / "broken.pcd").string()}});
   try {
     node->process({}, 0);
     FAIL("expected an error");

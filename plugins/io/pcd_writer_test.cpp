@@ -11,7 +11,7 @@
 using namespace saccade::test;
 
 namespace {
-const char* kId = "saccade.io.pcd_writer";
+const char* kPcdWriterId = "saccade.io.pcd_writer";
 
 PacketRef make_cloud(Harness& h, uint32_t width, uint32_t height, uint32_t fields) {
   PacketRef p = h.packets->points(h.next_pool++, width, height, fields);
@@ -37,7 +37,7 @@ TEST_CASE("pcd_writer: XYZI clouds in each encoding read back with PCL") {
   const fs::path dir = scratch_dir("pcd_write");
   for (const std::string encoding : {"ascii", "binary", "binary_compressed"}) {
     Harness h;
-    auto node = h.make(kId, {{"path", (dir / encoding / "c_{index:03}.pcd").string()},
+    auto node = h.make(kPcdWriterId, {{"path", (dir / encoding / "c_{index:03}.pcd").string()},
                              {"encoding", encoding}});
     node->process({{make_cloud(h, 12, 1, SACCADE_POINT_INTENSITY)}}, 0);
     pcl::PointCloud<pcl::PointXYZI> back;
@@ -55,7 +55,7 @@ TEST_CASE("pcd_writer: XYZI clouds in each encoding read back with PCL") {
 TEST_CASE("pcd_writer: an organized colored cloud stays organized, colors intact") {
   const fs::path dir = scratch_dir("pcd_write_rgb");
   Harness h;
-  auto node = h.make(kId, {{"path", (dir / "rgb_%02d.pcd").string()}});
+  auto node = h.make(kPcdWriterId, {{"path", (dir / "rgb_%02d.pcd").string()}});
   node->process({{make_cloud(h, 3, 2, SACCADE_POINT_RGB)}}, 0);
   pcl::PointCloud<pcl::PointXYZRGBA> back;
   REQUIRE(pcl::io::loadPCDFile((dir / "rgb_00.pcd").string(), back) == 0);
@@ -74,12 +74,12 @@ TEST_CASE("pcd_writer: a pattern without a number or with another extension is r
   const fs::path dir = scratch_dir("pcd_write_bad");
   Harness h;
   const std::string fixed = (dir / "cloud.pcd").string();
-  CHECK(contains(h.create_error(kId, {{"path", fixed}}),
+  CHECK(contains(h.create_error(kPcdWriterId, {{"path", fixed}}),
                  "path pattern '" + fixed + "' has no number placeholder"));
-  CHECK(contains(h.create_error(kId, {{"path", (dir / "c_{index}.ply").string()}}),
+  CHECK(contains(h.create_error(kPcdWriterId, {{"path", (dir / "c_{index}.ply").string()}}),
                  "the file name must end in .pcd"));
   write_text(dir / "plain", "a file");
-  auto node = h.make(kId, {{"path", (dir / "plain/c_{index}.pcd").string()}});
+  auto node = h.make(kPcdWriterId, {{"path", (dir / "plain/c_{index}.pcd").string()}});
   try {
     node->process({{make_cloud(h, 2, 1, 0)}}, 0);
     FAIL("expected an error");

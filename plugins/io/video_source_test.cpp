@@ -9,7 +9,7 @@
 using namespace saccade::test;
 
 namespace {
-const char* kId = "saccade.io.video_source";
+const char* kVideoSourceId = "saccade.io.video_source";
 
 // Writes `count` frames of a moving bright square in MJPG at 10 fps.
 void write_video(const fs::path& file, int count) {
@@ -39,7 +39,7 @@ TEST_CASE("video_source: the frames OpenCV decodes, at the file's rate, then end
   const auto expected = decode_with_opencv(dir / "clip.avi");
   REQUIRE(expected.size() == 5);
   Harness h;
-  auto node = h.make(kId, {{"path", (dir / "clip.avi").string()}, {"frame_id", "cam0"}});
+  auto node = h.make(kVideoSourceId, {{"path", (dir / "clip.avi").string()}, {"frame_id", "cam0"}});
   auto frames = h.drain(*node);
   REQUIRE(frames.size() == 5);
   for (size_t k = 0; k < frames.size(); ++k) {
@@ -55,7 +55,7 @@ TEST_CASE("video_source: gray8, an fps override and loop") {
   write_video(dir / "clip.avi", 3);
   const auto expected = decode_with_opencv(dir / "clip.avi");
   Harness h;
-  auto node = h.make(kId, {{"path", (dir / "clip.avi").string()}, {"fps", "4"},
+  auto node = h.make(kVideoSourceId, {{"path", (dir / "clip.avi").string()}, {"fps", "4"},
                            {"format", "gray8"}, {"loop", "true"}});
   for (int k = 0; k < 7; ++k) {
     auto r = node->process({}, 0);
@@ -71,10 +71,10 @@ TEST_CASE("video_source: a missing file or a file that is no video is refused, n
   const fs::path dir = scratch_dir("video_bad");
   Harness h;
   const std::string missing = (dir / "none.mp4").string();
-  CHECK(contains(h.create_error(kId, {{"path", missing}}), "'" + missing + "': no such file"));
+  CHECK(contains(h.create_error(kVideoSourceId, {{"path", missing}}), "'" + missing + "': no such file"));
   write_text(dir / "junk.avi", "no video in here");
   try {
-    h.make(kId, {{"path", (dir / "junk.avi").string()}});
+    h.make(kVideoSourceId, {{"path", (dir / "junk.avi").string()}});
     FAIL("expected an error");
   } catch (const saccade::host::NodeError& e) {
     CHECK(e.status() == SACCADE_ERROR_IO);

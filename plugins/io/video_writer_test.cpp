@@ -9,7 +9,7 @@
 using namespace saccade::test;
 
 namespace {
-const char* kId = "saccade.io.video_writer";
+const char* kVideoWriterId = "saccade.io.video_writer";
 
 cv::Mat frame(int k) {
   cv::Mat m(48, 64, CV_8UC3, cv::Scalar(30, 60, 90));
@@ -22,7 +22,7 @@ TEST_CASE("video_writer: MJPG frames read back with VideoCapture; gray frames be
   const fs::path dir = scratch_dir("video_writer");
   Harness h;
   const std::string file = (dir / "out/run.avi").string();
-  auto node = h.make(kId, {{"path", file}, {"fourcc", "MJPG"}, {"fps", "12"}});
+  auto node = h.make(kVideoWriterId, {{"path", file}, {"fourcc", "MJPG"}, {"fps", "12"}});
   for (int k = 0; k < 4; ++k) node->process({{h.image(frame(k), SACCADE_PIXEL_BGR8, 8)}}, 0);
   cv::Mat gray;
   cv::cvtColor(frame(4), gray, cv::COLOR_BGR2GRAY);
@@ -55,7 +55,7 @@ TEST_CASE("video_writer: a frame of another size, a bad fourcc and an unwritable
   const fs::path dir = scratch_dir("video_writer_bad");
   Harness h;
   const std::string file = (dir / "run.avi").string();
-  auto node = h.make(kId, {{"path", file}});
+  auto node = h.make(kVideoWriterId, {{"path", file}});
   node->process({{h.image(frame(0), SACCADE_PIXEL_BGR8, 8)}}, 0);
   try {
     node->process({{h.image(cv::Mat(10, 20, CV_8UC3, cv::Scalar(0)), SACCADE_PIXEL_BGR8, 8)}}, 0);
@@ -65,11 +65,11 @@ TEST_CASE("video_writer: a frame of another size, a bad fourcc and an unwritable
     CHECK(contains(e.what(), "'" + file + "': frame of 20x10 differs from the first frame's "
                                           "64x48"));
   }
-  CHECK(contains(h.create_error(kId, {{"path", file}, {"fourcc", "MJPEG"}}),
+  CHECK(contains(h.create_error(kVideoWriterId, {{"path", file}, {"fourcc", "MJPEG"}}),
                  "fourcc 'MJPEG' must be exactly 4 characters"));
 
   write_text(dir / "plain", "a file");
-  auto blocked = h.make(kId, {{"path", (dir / "plain/run.avi").string()}});
+  auto blocked = h.make(kVideoWriterId, {{"path", (dir / "plain/run.avi").string()}});
   try {
     blocked->process({{h.image(frame(0), SACCADE_PIXEL_BGR8, 8)}}, 0);
     FAIL("expected an error");

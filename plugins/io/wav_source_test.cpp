@@ -9,7 +9,7 @@
 using namespace saccade::test;
 
 namespace {
-const char* kId = "saccade.io.wav_source";
+const char* kWavSourceId = "saccade.io.wav_source";
 
 // Writes `frames` frames of a float WAV with `channels` channels; sample (i, c) =
 // sin(0.01 i + c) / 2, which float WAV keeps exactly.
@@ -34,7 +34,7 @@ TEST_CASE("wav_source: blocks of N samples, a short last block, timestamps from 
   const fs::path dir = scratch_dir("wav_blocks");
   const auto samples = write_wav(dir / "three.wav", 8000, 3, 1000);
   Harness h;
-  auto node = h.make(kId, {{"path", (dir / "three.wav").string()}, {"block", "300"},
+  auto node = h.make(kWavSourceId, {{"path", (dir / "three.wav").string()}, {"block", "300"},
                            {"frame_id", "mic"}});
   auto blocks = h.drain(*node);
   REQUIRE(blocks.size() == 4);  // 300 + 300 + 300 + 100
@@ -67,7 +67,7 @@ TEST_CASE("wav_source: 16-bit PCM is scaled to [-1, 1]; loop continues the times
   REQUIRE(sf_writef_short(f, pcm, 4) == 4);
   sf_close(f);
   Harness h;
-  auto node = h.make(kId, {{"path", (dir / "pcm.wav").string()}, {"block", "3"},
+  auto node = h.make(kWavSourceId, {{"path", (dir / "pcm.wav").string()}, {"block", "3"},
                            {"loop", "true"}});
   std::vector<int64_t> stamps;
   std::vector<float> values;
@@ -87,8 +87,8 @@ TEST_CASE("wav_source: a missing or non-audio file is refused at create, naming 
   const fs::path dir = scratch_dir("wav_bad");
   Harness h;
   const std::string missing = (dir / "none.wav").string();
-  CHECK(contains(h.create_error(kId, {{"path", missing}}), "'" + missing + "': no such file"));
+  CHECK(contains(h.create_error(kWavSourceId, {{"path", missing}}), "'" + missing + "': no such file"));
   write_text(dir / "text.wav", "this is not a RIFF file");
-  CHECK(contains(h.create_error(kId, {{"path", (dir / "text.wav").string()}}),
+  CHECK(contains(h.create_error(kWavSourceId, {{"path", (dir / "text.wav").string()}}),
                  (dir / "text.wav").string() + "': cannot read it as a sound file"));
 }

@@ -10,7 +10,7 @@
 using namespace saccade::test;
 
 namespace {
-const char* kId = "saccade.io.wav_writer";
+const char* kWavWriterId = "saccade.io.wav_writer";
 
 // A block of `frames` frames whose sample (i, c) of the whole stream (from `first`) is a
 // deterministic value in about [-1.2, 1.2] (so that PCM clipping is exercised).
@@ -48,7 +48,7 @@ TEST_CASE("wav_writer: float samples read back exactly, and the file is valid af
   const fs::path dir = scratch_dir("wav_writer_float");
   const std::string file = (dir / "out/rec.wav").string();
   Harness h;
-  auto node = h.make(kId, {{"path", file}});
+  auto node = h.make(kWavWriterId, {{"path", file}});
   std::vector<float> sent;
   uint32_t first = 0;
   for (uint32_t frames : {100u, 1u, 257u, 0u, 64u}) {
@@ -72,7 +72,7 @@ TEST_CASE("wav_writer: pcm16 is within 1/32768 of the input, clipped at full sca
   const fs::path dir = scratch_dir("wav_writer_pcm16");
   const std::string file = (dir / "rec.wav").string();
   Harness h;
-  auto node = h.make(kId, {{"path", file}, {"format", "pcm16"}});
+  auto node = h.make(kWavWriterId, {{"path", file}, {"format", "pcm16"}});
   std::vector<float> sent;
   node->process({{block(h, 44100, 1, 500, 0, sent)}}, 0);
   node->process({{block(h, 44100, 1, 300, 500, sent)}}, 0);
@@ -95,7 +95,7 @@ TEST_CASE("wav_writer: a block of another rate or channel count, a bad path") {
   const fs::path dir = scratch_dir("wav_writer_bad");
   const std::string file = (dir / "rec.wav").string();
   Harness h;
-  auto node = h.make(kId, {{"path", file}});
+  auto node = h.make(kWavWriterId, {{"path", file}});
   std::vector<float> sent;
   node->process({{block(h, 16000, 2, 10, 0, sent)}}, 0);
   try {
@@ -116,14 +116,14 @@ TEST_CASE("wav_writer: a block of another rate or channel count, a bad path") {
   node->stop();
   CHECK(read_back(file).info.frames == 10);  // the refused blocks were not written
 
-  CHECK(contains(h.create_error(kId, {{"path", (dir / "rec.flac").string()}}),
+  CHECK(contains(h.create_error(kWavWriterId, {{"path", (dir / "rec.flac").string()}}),
                  "rec.flac' must end in .wav"));
-  saccade::host::ParamValues values(*h.registry.find(kId)->descriptor);
+  saccade::host::ParamValues values(*h.registry.find(kWavWriterId)->descriptor);
   const std::string problem = values.set("format", "pcm24");
   CHECK(contains(problem, "pcm24"));
   CHECK(contains(problem, "pcm16"));
   write_text(dir / "plain", "a file");
-  auto blocked = h.make(kId, {{"path", (dir / "plain/rec.wav").string()}});
+  auto blocked = h.make(kWavWriterId, {{"path", (dir / "plain/rec.wav").string()}});
   try {
     blocked->process({{block(h, 16000, 2, 10, 0, sent)}}, 0);
     FAIL("expected an error");

@@ -36,6 +36,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <limits>
+#include <numbers>
 #include <numeric>
 #include <stdexcept>
 
@@ -44,7 +45,6 @@ extern char** environ;
 namespace saccade::sim {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr uint32_t kEspeakRate = 22050;
 constexpr uint32_t kGeometryStep = 32;     // samples between distance evaluations
 constexpr uint64_t kNoiseChunk = 4096;     // samples per noise chunk
@@ -433,7 +433,7 @@ struct MicrophoneRenderer::Impl {
     const double fade = std::min(1.0, (s->end - x) / (kFadeSeconds * rate));
     switch (e.kind) {
       case SoundSource::Kind::tone:
-        return fade * std::sqrt(2.0) * std::sin(2.0 * kPi * std::fmod(e.frequency * x / rate, 1.0));
+        return fade * std::sqrt(2.0) * std::sin(2.0 * std::numbers::pi * std::fmod(e.frequency * x / rate, 1.0));
       case SoundSource::Kind::noise: {
         const double fl = std::floor(x);
         const int64_t i = int64_t(fl);
@@ -549,7 +549,7 @@ MicrophoneRenderer::MicrophoneRenderer(const Scene& scene, std::string mount,
     double hum = 0.0;
     for (size_t h = 0; h < std::size(kFanHarmonics); ++h) {
       const uint64_t cycles = uint64_t(h + 1) * kFanHz * n % model_.sample_rate;
-      hum += kFanHarmonics[h] * std::sin(2.0 * kPi * double(cycles) / rate + 0.7 * double(h));
+      hum += kFanHarmonics[h] * std::sin(2.0 * std::numbers::pi * double(cycles) / rate + 0.7 * double(h));
     }
     impl_->hum[n] = hum / std::sqrt(harmonic_power);
   }

@@ -15,6 +15,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -22,14 +23,13 @@ using namespace saccade::sim;
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr uint32_t kRate = 44100;
 constexpr double kMicHeight = 1.2;
 constexpr double kSpacing = 0.1475;
 constexpr double kSound = 343.0;
 
 // A robot at the origin facing +x with its microphones at 1.2 m, no other content.
-Scene empty_scene(uint64_t seed = 7) {
+Scene microphones_scene(uint64_t seed = 7) {
   Scene s;
   s.name = "audio test";
   s.seed = seed;
@@ -48,7 +48,7 @@ Person speaker(double distance, double azimuth, double start = 0.1, double end =
   p.id = "alice";
   Waypoint w;
   w.position = Vec2(distance * std::cos(azimuth), distance * std::sin(azimuth));
-  w.yaw = azimuth + kPi;
+  w.yaw = azimuth + std::numbers::pi;
   p.path = {w};
   Utterance u;
   u.start = start;
@@ -163,8 +163,8 @@ std::string tone_file(const std::string& name) {
   const int frames = 16000;
   std::vector<float> samples(2 * size_t(frames));
   for (int i = 0; i < frames; ++i) {
-    samples[2 * size_t(i)] = float(0.5 * std::sin(2 * kPi * 300 * i / 16000.0));
-    samples[2 * size_t(i) + 1] = float(0.1 * std::sin(2 * kPi * 700 * i / 16000.0));
+    samples[2 * size_t(i)] = float(0.5 * std::sin(2 * std::numbers::pi * 300 * i / 16000.0));
+    samples[2 * size_t(i) + 1] = float(0.1 * std::sin(2 * std::numbers::pi * 700 * i / 16000.0));
   }
   SF_INFO info{};
   info.samplerate = 16000;
@@ -182,8 +182,8 @@ std::string tone_file(const std::string& name) {
 TEST_CASE("audio: the cross-correlation lag of a speaking person equals the geometric ITD") {
   for (bool noise : {false, true}) {
     for (double degrees : {-60.0, -20.0, 0.0, 30.0, 70.0}) {
-      Scene scene = empty_scene();
-      scene.people.push_back(speaker(1.5, degrees * kPi / 180));
+      Scene scene = microphones_scene();
+      scene.people.push_back(speaker(1.5, degrees * std::numbers::pi / 180));
       MicrophoneRenderer r(scene, "microphones", model(noise), scene.seed);
       const Stereo s = render(r, uint64_t(0.3 * kRate), kRate);  // 0.3 .. 1.3 s
       const double itd_samples = hand_itd(mouth(scene, scene.people[0], 0.8)) * kRate;
@@ -200,10 +200,10 @@ TEST_CASE("audio: the cross-correlation lag of a speaking person equals the geom
 }
 
 TEST_CASE("audio: the ITD follows a speaker walking across in front of the robot") {
-  Scene scene = empty_scene();
+  Scene scene = microphones_scene();
   Person p = speaker(1.5, 0.0, 0.0, 3.0);
   p.path[0].position = Vec2(1.5, -1.5);
-  p.path[0].yaw = kPi / 2;
+  p.path[0].yaw = std::numbers::pi / 2;
   Waypoint end = p.path[0];
   end.t = 3.0;
   end.position = Vec2(1.5, 1.5);
@@ -227,7 +227,7 @@ TEST_CASE("audio: the ITD follows a speaker walking across in front of the robot
 TEST_CASE("audio: amplitude falls as 1/r and matches the source level") {
   std::vector<double> levels;
   for (double distance : {1.0, 2.0}) {
-    Scene scene = empty_scene();
+    Scene scene = microphones_scene();
     SoundSource tone;
     tone.id = "beep";
     tone.kind = SoundSource::Kind::tone;
@@ -250,7 +250,7 @@ TEST_CASE("audio: amplitude falls as 1/r and matches the source level") {
 }
 
 TEST_CASE("audio: blocks in any order and size give identical samples") {
-  Scene scene = empty_scene();
+  Scene scene = microphones_scene();
   Person p = speaker(2.0, 0.4);
   Waypoint far = p.path[0];
   far.t = 3.0;
@@ -291,7 +291,7 @@ TEST_CASE("audio: blocks in any order and size give identical samples") {
 }
 
 TEST_CASE("audio: the same seed gives identical noise, different seeds differ") {
-  Scene scene = empty_scene();
+  Scene scene = microphones_scene();
   scene.people.push_back(speaker(1.0, 0.2));
   auto take = [&](uint64_t seed, bool noise) {
     MicrophoneRenderer r(scene, "microphones", model(noise), seed);
@@ -308,7 +308,7 @@ TEST_CASE("audio: the same seed gives identical noise, different seeds differ") 
 }
 
 TEST_CASE("audio: the voice is broadband speech and silent outside its interval") {
-  Scene scene = empty_scene();
+  Scene scene = microphones_scene();
   scene.people.push_back(speaker(1.0, 0.0, 0.5, 1.5));
   MicrophoneRenderer quiet(scene, "microphones", model(false), 1);
   const Stereo s = render(quiet, 0, 2 * kRate);  // 0 .. 2 s
@@ -320,7 +320,7 @@ TEST_CASE("audio: the voice is broadband speech and silent outside its interval"
   CHECK(speech.bands_for_90 >= 15);
 
   // The same measure rejects a tone.
-  Scene beep = empty_scene();
+  Scene beep = microphones_scene();
   SoundSource tone;
   tone.id = "tone";
   tone.kind = SoundSource::Kind::tone;
@@ -358,7 +358,7 @@ TEST_CASE("audio: the voice is broadband speech and silent outside its interval"
 }
 
 TEST_CASE("audio: arrivals give the azimuth, distance and ITD of active sources") {
-  Scene scene = empty_scene();
+  Scene scene = microphones_scene();
   scene.robot.path = {RobotKey{0.0, Vec2(1.0, 2.0), 0.5}};
   scene.robot.mounts["microphones"].yaw = 0.3;
   scene.robot.mounts["microphones"].position = Vec3(0.1, 0, kMicHeight);
@@ -423,7 +423,7 @@ TEST_CASE("audio: a missing espeak-ng is a clear error; quotes in the text are s
   setenv("PATH", "/nonexistent-bin", 1);
   std::string message;
   try {
-    Scene scene = empty_scene();
+    Scene scene = microphones_scene();
     scene.people.push_back(speaker(1.0, 0.0));
     MicrophoneRenderer r(scene, "microphones", model(false), 1);
   } catch (const std::runtime_error& e) {
@@ -432,7 +432,7 @@ TEST_CASE("audio: a missing espeak-ng is a clear error; quotes in the text are s
   // An utterance given as a sound file needs no espeak-ng.
   std::string wav_message;
   try {
-    Scene scene = empty_scene();
+    Scene scene = microphones_scene();
     scene.people.push_back(speaker(1.0, 0.0));
     scene.people[0].speech[0].wav = tone_file("utterance.wav");
     MicrophoneRenderer r(scene, "microphones", model(false), 1);
@@ -472,7 +472,7 @@ TEST_CASE("audio: sound files are mixed to mono, resampled and normalized") {
   double worst = 0.0;
   for (size_t i = 1000; i < kRate - 1000; i += 7) {
     const double t = double(i) / kRate;
-    const double expected = scale * (0.25 * std::sin(2 * kPi * 300 * t) + 0.05 * std::sin(2 * kPi * 700 * t));
+    const double expected = scale * (0.25 * std::sin(2 * std::numbers::pi * 300 * t) + 0.05 * std::sin(2 * std::numbers::pi * 700 * t));
     worst = std::max(worst, std::abs(clip[i] - expected));
   }
   CHECK(worst < 0.01);

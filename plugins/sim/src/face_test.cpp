@@ -76,7 +76,7 @@ TEST_CASE("face: the Haar cascade finds a frontal rendered face at 1 to 3 m") {
                        Case{3.0, 1.635}, Case{2.0, 1.2}}) {
     CAPTURE(c.distance);
     CAPTURE(c.camera_z);
-    const Scene scene = person_scene(c.distance, kPi);  // facing the camera
+    const Scene scene = person_scene(c.distance, std::numbers::pi);  // facing the camera
     const Detection found = detect(scene, c.camera_z, 1);
     REQUIRE(found.head.area() > 0);
     int on = 0;

@@ -5,12 +5,12 @@
 #include "saccade/sim/render.hpp"
 
 #include <cmath>
+#include <numbers>
 #include <string>
 
 namespace saccade::sim::test {
 
-constexpr double kPi = 3.14159265358979323846;
-inline double deg(double d) { return d * kPi / 180.0; }
+inline double deg(double d) { return d * std::numbers::pi / 180.0; }
 
 inline Material flat(double r, double g, double b, double reflectance = 0.5) {
   Material m;

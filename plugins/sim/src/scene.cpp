@@ -14,6 +14,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 #include <opencv2/imgcodecs.hpp>
 #include <set>
 #include <sstream>
@@ -24,12 +25,11 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kWallThickness = 0.1;
 constexpr double kDoorLeafThickness = 0.04;
 constexpr double kSillHeight = 0.005;
 
-double radians(double degrees) { return degrees * kPi / 180.0; }
+double radians(double degrees) { return degrees * std::numbers::pi / 180.0; }
 
 // Where a problem is: "file:line:column", or just "file" when yaml-cpp gives no mark.
 std::string location(const std::string& file, const YAML::Mark& mark) {

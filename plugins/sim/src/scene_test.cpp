@@ -9,6 +9,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 #include <opencv2/imgcodecs.hpp>
 
 namespace sim = saccade::sim;
@@ -16,7 +17,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 const std::string kRobot = "robot:\n  path: [{t: 0, at: [0, 0]}]\n";  // lines 1-2 of each case
 
 std::string error_of(const std::string& yaml) {
@@ -159,13 +159,13 @@ TEST_CASE("angles in degrees become radians; hex colors are sRGB made linear") {
       "  - {center: [0, 0], size: [1, 1, 1], material: [0.1, 0.2, 0.3]}\n",
       "s.yaml", ".");
   REQUIRE(scene.robot.path.size() == 2);
-  CHECK(scene.robot.path[0].yaw == doctest::Approx(kPi / 2));
-  CHECK(scene.robot.path[1].yaw == doctest::Approx(kPi / 2));  // kept from the previous waypoint
+  CHECK(scene.robot.path[0].yaw == doctest::Approx(std::numbers::pi / 2));
+  CHECK(scene.robot.path[1].yaw == doctest::Approx(std::numbers::pi / 2));  // kept from the previous waypoint
   const auto& mount = scene.robot.mounts.at("xtion");
-  CHECK(mount.pitch == doctest::Approx(kPi / 18));
-  CHECK(mount.roll == doctest::Approx(-kPi / 4));
+  CHECK(mount.pitch == doctest::Approx(std::numbers::pi / 18));
+  CHECK(mount.roll == doctest::Approx(-std::numbers::pi / 4));
   REQUIRE(scene.solids.size() == 3);
-  CHECK(scene.solids[0].yaw == doctest::Approx(kPi / 6));
+  CHECK(scene.solids[0].yaw == doctest::Approx(std::numbers::pi / 6));
   // 0x80 = 128: ((128/255 + 0.055) / 1.055)^2.4 = 0.2158605; 0x0a = 10: 10/255/12.92 = 0.0030353.
   CHECK(scene.solids[0].material.color.x() == doctest::Approx(0.2158605).epsilon(1e-6));
   CHECK(scene.solids[1].material.color.x() == doctest::Approx(1.0));

@@ -5,17 +5,17 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <string_view>
 
 namespace saccade::sim {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 double wrap_angle(double a) {
-  a = std::fmod(a + kPi, 2.0 * kPi);
-  if (a < 0) a += 2.0 * kPi;
-  return a - kPi;
+  a = std::fmod(a + std::numbers::pi, 2.0 * std::numbers::pi);
+  if (a < 0) a += 2.0 * std::numbers::pi;
+  return a - std::numbers::pi;
 }
 
 // Linear interpolation of angles along the shorter way round.

@@ -4,6 +4,7 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <numbers>
 #include <set>
 
 namespace sim = saccade::sim;
@@ -12,7 +13,6 @@ using sim::Vec3;
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 sim::Waypoint at(double t, double x, double y) {
   sim::Waypoint w;
@@ -32,7 +32,7 @@ sim::Scene one_walker() {
   scene.people.push_back(p);
   sim::RobotKey r;
   r.position = Vec2(4, 0);
-  r.yaw = kPi;  // facing -x, toward the walker
+  r.yaw = std::numbers::pi;  // facing -x, toward the walker
   scene.robot.path = {r};
   sim::Mount cam;
   cam.position = Vec3(0.1, 0, 1.2);
@@ -62,13 +62,13 @@ TEST_CASE("people walk their waypoints and face where they go") {
   // Walking north: yaw 90°.
   s = sim::person_at(scene, p, 3.5);
   CHECK(s.position.y() == doctest::Approx(1.0));
-  CHECK(s.body_yaw == doctest::Approx(kPi / 2));
+  CHECK(s.body_yaw == doctest::Approx(std::numbers::pi / 2));
 
   // Before the first and after the last waypoint the ends hold.
   CHECK(sim::person_at(scene, p, -1.0).position.x() == doctest::Approx(0.0));
   s = sim::person_at(scene, p, 10.0);
   CHECK(s.position.y() == doctest::Approx(2.0));
-  CHECK(s.body_yaw == doctest::Approx(kPi / 2));
+  CHECK(s.body_yaw == doctest::Approx(std::numbers::pi / 2));
 }
 
 TEST_CASE("an explicit yaw turns a standing person on the spot, sitting lowers the head") {
@@ -76,10 +76,10 @@ TEST_CASE("an explicit yaw turns a standing person on the spot, sitting lowers t
   sim::Person& p = scene.people[0];
   p.path = {at(0, 1, 1), at(2, 1, 1)};
   p.path[0].yaw = 0.0;
-  p.path[1].yaw = kPi / 2;
+  p.path[1].yaw = std::numbers::pi / 2;
   p.path[1].posture = sim::Waypoint::Posture::sitting;
   auto s = sim::person_at(scene, p, 1.0);
-  CHECK(s.body_yaw == doctest::Approx(kPi / 4));
+  CHECK(s.body_yaw == doctest::Approx(std::numbers::pi / 4));
   CHECK_FALSE(s.sitting);
   s = sim::person_at(scene, p, 2.0);
   CHECK(s.sitting);
@@ -93,14 +93,14 @@ TEST_CASE("head keys: offsets from the body, and looking at the robot's camera")
   p.path[0].yaw = 0.0;
   sim::HeadKey k0;
   k0.t = 0;
-  k0.yaw = kPi / 2;  // turned left
+  k0.yaw = std::numbers::pi / 2;  // turned left
   sim::HeadKey k1;
   k1.t = 2;
   k1.look_at_robot = true;
   p.head = {k0, k1};
 
   auto s = sim::person_at(scene, p, 0.0);
-  CHECK(s.head_yaw_world == doctest::Approx(kPi / 2));
+  CHECK(s.head_yaw_world == doctest::Approx(std::numbers::pi / 2));
   // Face direction = head frame's x axis in the world.
   const Vec3 face = s.head_rotation * Vec3::UnitX();
   CHECK(face.y() == doctest::Approx(1.0));
@@ -115,7 +115,7 @@ TEST_CASE("head keys: offsets from the body, and looking at the robot's camera")
 
   // Halfway, the yaw is halfway between 90° and 0°.
   s = sim::person_at(scene, p, 1.0);
-  CHECK(s.head_yaw_world == doctest::Approx(kPi / 4));
+  CHECK(s.head_yaw_world == doctest::Approx(std::numbers::pi / 4));
 }
 
 TEST_CASE("speaking intervals") {
@@ -141,12 +141,12 @@ TEST_CASE("robot and mount poses compose robot motion with the mount") {
   a.yaw = 0;
   b.t = 10;
   b.position = Vec2(10, 0);
-  b.yaw = kPi / 2;
+  b.yaw = std::numbers::pi / 2;
   scene.robot.path = {a, b};
   const auto robot = sim::robot_at(scene, 5.0);
   CHECK(robot.translation().x() == doctest::Approx(5.0));
   const Vec3 heading = robot.linear() * Vec3::UnitX();
-  CHECK(std::atan2(heading.y(), heading.x()) == doctest::Approx(kPi / 4));
+  CHECK(std::atan2(heading.y(), heading.x()) == doctest::Approx(std::numbers::pi / 4));
 
   // Mount 0.1 m forward, 1.2 m up, pitched down by 0.1 rad: its x axis points forward-down.
   const auto mount = sim::mount_pose(scene, "pantilt", 10.0);

@@ -464,7 +464,7 @@ void add_person(World& world, const Person& person, int index, const PersonState
   world.primitives.push_back(std::move(head));
 }
 
-constexpr double kNear = 1e-6;
+constexpr double kMinHitDistance = 1e-6;
 
 }  // namespace
 
@@ -513,14 +513,14 @@ bool cast_ray(const World& world, const Vec3& origin, const Vec3& direction, dou
     bool found = false;
     switch (p.shape) {
       case Primitive::Shape::box:
-        found = detail::hit_unit_box(o.x(), o.y(), o.z(), d.x(), d.y(), d.z(), kNear, t);
+        found = detail::hit_unit_box(o.x(), o.y(), o.z(), d.x(), d.y(), d.z(), kMinHitDistance, t);
         break;
       case Primitive::Shape::cylinder:
-        found = detail::hit_unit_cylinder(o.x(), o.y(), o.z(), d.x(), d.y(), d.z(), kNear, t);
+        found = detail::hit_unit_cylinder(o.x(), o.y(), o.z(), d.x(), d.y(), d.z(), kMinHitDistance, t);
         break;
       case Primitive::Shape::ellipsoid:
       case Primitive::Shape::face_head:
-        found = detail::hit_unit_sphere(o.x(), o.y(), o.z(), d.x(), d.y(), d.z(), kNear, t);
+        found = detail::hit_unit_sphere(o.x(), o.y(), o.z(), d.x(), d.y(), d.z(), kMinHitDistance, t);
         break;
     }
     if (found && t <= best) {

@@ -18,12 +18,6 @@ namespace saccade::conformance::detail {
 
 namespace {
 
-std::string join(const std::vector<std::string>& v, const std::string& sep = "; ") {
-  std::string s;
-  for (size_t i = 0; i < v.size(); ++i) s += (i ? sep : "") + v[i];
-  return s;
-}
-
 std::string num(double v) {
   char b[40];
   snprintf(b, sizeof b, "%.17g", v);

@@ -15,12 +15,6 @@ using Inputs = std::vector<std::vector<PacketRef>>;
 
 namespace {
 
-std::string join(const std::vector<std::string>& v, const std::string& sep = "; ") {
-  std::string s;
-  for (size_t i = 0; i < v.size(); ++i) s += (i ? sep : "") + v[i];
-  return s;
-}
-
 int64_t ts(int frame) { return int64_t(frame) * 33333333 + 1000; }
 
 const saccade_node_descriptor_t& descriptor_of(Context& ctx) {

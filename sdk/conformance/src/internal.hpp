@@ -29,6 +29,13 @@ inline Verdict warn(std::string m) { return {Outcome::warning, std::move(m)}; }
 inline Verdict skip(std::string m) { return {Outcome::skipped, std::move(m)}; }
 inline Verdict fail(std::string m) { return {Outcome::failed, std::move(m)}; }
 
+// The items separated by `sep` (problem lists in verdict messages).
+inline std::string join(const std::vector<std::string>& v, const std::string& sep = "; ") {
+  std::string s;
+  for (size_t i = 0; i < v.size(); ++i) s += (i ? sep : "") + v[i];
+  return s;
+}
+
 // The library opened with plain dlopen, so that descriptors the host would refuse can still be
 // examined. init() has been called; the destructor calls deinit() and dlclose().
 class RawLibrary {
