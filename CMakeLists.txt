@@ -43,6 +43,27 @@ find_package(Threads REQUIRED)
 
 add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-Wall> $<$<COMPILE_LANGUAGE:CXX>:-Wextra>)
 
+# Unity builds: a target's sources compiled a few at a time in one translation unit. The heavy
+# headers (OpenCV, nlohmann-json, CLI11, doctest) then cost once per batch instead of once per
+# file; the CLI's eleven files take 72 s of CPU instead of 198 s. Each source keeps a unity-safe
+# shape (no two files of a target define the same name at namespace scope). Off for debugging
+# a single file's compile errors: -DSACCADE_UNITY_BUILD=OFF.
+option(SACCADE_UNITY_BUILD "Compile each target's sources in batches" ON)
+function(saccade_unity_build)
+  if(NOT SACCADE_UNITY_BUILD)
+    return()
+  endif()
+  foreach(target ${ARGN})
+    if(NOT TARGET ${target})
+      continue()
+    endif()
+    set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 6)
+    # The doctest main must see DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN before doctest.h is included.
+    set_source_files_properties(${CMAKE_SOURCE_DIR}/tests/doctest_main.cpp
+      TARGET_DIRECTORY ${target} PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+  endforeach()
+endfunction()
+
 add_subdirectory(sdk)
 add_subdirectory(core)
 add_subdirectory(plugins)

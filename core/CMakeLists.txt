@@ -21,6 +21,7 @@ if(TARGET saccade_conformance)
   target_link_libraries(saccade PRIVATE saccade_conformance)
 endif()
 target_compile_definitions(saccade PRIVATE SACCADE_VERSION="${PROJECT_VERSION}")
+saccade_unity_build(saccade_core saccade)
 install(TARGETS saccade RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 if(BUILD_TESTING)
@@ -33,6 +34,7 @@ if(BUILD_TESTING)
       SACCADE_BUILD_PLUGIN_DIR="${SACCADE_BUILD_PLUGIN_DIR}"
       SACCADE_TEST_PLUGIN_DIR="${CMAKE_BINARY_DIR}/tests/plugins"
       SACCADE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+    saccade_unity_build(saccade_core_tests)
     add_test(NAME core COMMAND saccade_core_tests)
   endif()
 endif()

@@ -24,3 +24,5 @@ if(BUILD_TESTING)
     SACCADE_TEST_DIR="${CMAKE_CURRENT_BINARY_DIR}/test-files")
   add_test(NAME audio COMMAND saccade_audio_tests)
 endif()
+
+saccade_unity_build(saccade_audio saccade_audio_tests)

@@ -39,3 +39,5 @@ if(BUILD_TESTING)
   add_test(NAME drivers COMMAND saccade_drivers_tests)
   set_tests_properties(drivers PROPERTIES TIMEOUT 900)
 endif()
+
+saccade_unity_build(saccade_drivers)

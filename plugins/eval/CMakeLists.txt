@@ -15,3 +15,5 @@ if(BUILD_TESTING)
     SACCADE_TEST_DIR="${CMAKE_CURRENT_BINARY_DIR}/test-files")
   add_test(NAME eval COMMAND saccade_eval_tests)
 endif()
+
+saccade_unity_build(saccade_eval saccade_eval_tests)

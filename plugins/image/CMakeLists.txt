@@ -20,3 +20,5 @@ if(BUILD_TESTING)
     add_test(NAME image COMMAND saccade_image_tests)
   endif()
 endif()
+
+saccade_unity_build(saccade_image saccade_image_tests)

@@ -56,3 +56,5 @@ else()
   message(STATUS "PCL (common, io) not found: the PCD nodes (saccade_io_pcl) are not built; "
     "install libpcl-dev (scripts/install-deps.sh)")
 endif()
+
+saccade_unity_build(saccade_io saccade_io_tests saccade_io_pcl saccade_io_pcl_tests)

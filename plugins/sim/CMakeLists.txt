@@ -37,3 +37,7 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/sim_bench.cpp)
   add_custom_target(bench_sim COMMAND saccade_sim_bench DEPENDS saccade_sim_bench USES_TERMINAL
     COMMENT "Simulator: rendering time per frame for each sensor")
 endif()
+
+saccade_unity_build(saccade_sim saccade_sim_tests)
+# truth.cpp and its test keep names of their own (kPi, kNear) that other files also define.
+set_source_files_properties(src/truth.cpp src/truth_test.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)

@@ -7,3 +7,5 @@ target_include_directories(saccade_conformance PUBLIC ${CMAKE_CURRENT_SOURCE_DIR
 target_link_libraries(saccade_conformance
   PUBLIC saccade_core
   PRIVATE nlohmann_json::nlohmann_json Threads::Threads ${CMAKE_DL_LIBS})
+
+saccade_unity_build(saccade_conformance)

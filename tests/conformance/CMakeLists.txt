@@ -51,3 +51,5 @@ foreach(t ${_validated})
     add_test(NAME validate.${t} COMMAND saccade validate $<TARGET_FILE:${t}>)
   endif()
 endforeach()
+
+saccade_unity_build(saccade_conformance_tests)
