@@ -19,3 +19,5 @@ if(BUILD_TESTING)
     SACCADE_TEST_DIR="${CMAKE_CURRENT_BINARY_DIR}/test_scratch")
   add_test(NAME detect COMMAND saccade_detect_tests)
 endif()
+
+saccade_unity_build(saccade_detect saccade_detect_tests)

@@ -13,3 +13,5 @@ if(BUILD_TESTING)
     SACCADE_TEST_PLUGIN="$<TARGET_FILE:saccade_filter>")
   add_test(NAME filter COMMAND saccade_filter_tests)
 endif()
+
+saccade_unity_build(saccade_filter saccade_filter_tests)

@@ -21,3 +21,5 @@ if(BUILD_TESTING)
     SACCADE_FUZZYLITE_CLI="$<$<BOOL:${FUZZYLITE_CLI}>:${FUZZYLITE_CLI}>")
   add_test(NAME fuzzy COMMAND saccade_fuzzy_tests)
 endif()
+
+saccade_unity_build(saccade_fuzzy_tests)

@@ -23,3 +23,5 @@ if(BUILD_TESTING)
   add_test(NAME people COMMAND saccade_people_tests)
   set_tests_properties(people PROPERTIES TIMEOUT 900)
 endif()
+
+saccade_unity_build(saccade_people_tests)

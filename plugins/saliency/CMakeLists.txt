@@ -28,3 +28,5 @@ if(BUILD_TESTING)
     add_test(NAME saliency COMMAND saccade_saliency_tests)
   endif()
 endif()
+
+saccade_unity_build(saccade_saliency)
