@@ -109,3 +109,17 @@ if(TARGET saccade AND TARGET saccade_classify AND TARGET saccade_io)
                    $<TARGET_FILE:saccade> ${CMAKE_CURRENT_BINARY_DIR}/head_pose_training)
   set_tests_properties(systems.head_pose_training PROPERTIES TIMEOUT 300 LABELS systems)
 endif()
+
+# System 2 (Aguirre et al.), configs/aguirre_interest.yaml end to end on 3-8 s of the simulated
+# approach scene: the per-person JSON lines parse, tracks lie within 0.5 m of a truth person with
+# distance and angle to match, ids stable, the head-pose class mostly the truth's, attention in
+# [0, 1], the annotated video has every frame.
+if(TARGET saccade AND TARGET saccade_drivers AND TARGET saccade_stereo AND TARGET saccade_people
+   AND TARGET saccade_detect AND TARGET saccade_track AND TARGET saccade_classify
+   AND TARGET saccade_filter AND TARGET saccade_io)
+  add_test(NAME systems.aguirre_interest_run
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/aguirre_interest_run_test.py
+                   $<TARGET_FILE:saccade> ${CMAKE_SOURCE_DIR}/configs/aguirre_interest.yaml
+                   ${CMAKE_CURRENT_BINARY_DIR}/aguirre_interest_run)
+  set_tests_properties(systems.aguirre_interest_run PROPERTIES TIMEOUT 300 LABELS systems)
+endif()
