@@ -24,10 +24,11 @@
 # docs/systems.md §2 gives the commands and the held-out figures).
 #
 # Outputs (relative paths: `--out DIR` puts them in DIR):
-#   aguirre_interest.avi          the left image with the tracked people's head ellipses labelled
-#                                 with the head-pose class and its SVM score, and the tracks'
-#                                 "person" boxes (the overlay writes labels and scores only:
-#                                 attention and interest are in the JSON lines)
+#   aguirre_interest.avi          the left image with each tracked person's head region (box)
+#                                 and refined head ellipse labelled with the head-pose class and
+#                                 its SVM vote share ("A 1.00"); saccade.io.overlay writes labels
+#                                 and scores only, so ids, attention and interest are in the
+#                                 JSON lines
 #   aguirre_interest.jsonl        per frame with tracked people one "objects" record: each
 #                                 person's id, position (x forward, y left on the floor from
 #                                 the robot's centre, m; z = head top), head box, label = the
@@ -132,7 +133,8 @@ nodes:
     params: { model: models/aguirre_pca.yml, components: 50 }
 
   # §3.1: SVM head pose A / B / C. The kernel and its params are in the model file.
-  # open: RBF kernel, C and gamma chosen on the training people (docs/systems.md §2).
+  # open: the kernel and its params; RBF, C = 4, gamma = 1e-6 (pixel values 0-255), trained
+  # on 15 of 22 simulated people (docs/systems.md §2).
   head_pose:
     plugin: saccade.classify.svm
     inputs: { features: pca.projection, objects: { from: heads.objects, sync: exact } }
@@ -156,8 +158,9 @@ nodes:
   view_tracks:
     plugin: saccade.io.overlay
     inputs: { image: camera.left, objects: { from: tracker.tracks, sync: exact } }
-    params: { shape: box, color: [0, 200, 255], thickness: 1, labels: true, scores: false,
-              font_scale: 0.35 }
+    # labels off: the ellipse's label below would overlap "person" (the overlay writes a track's
+    # label, never its id, when it has one)
+    params: { shape: box, color: [0, 200, 255], thickness: 1, labels: false, scores: false }
   view:
     plugin: saccade.io.overlay
     inputs: { image: view_tracks.rendered, objects: { from: attention.smoothed, sync: exact } }
