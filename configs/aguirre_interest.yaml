@@ -42,12 +42,13 @@
 #   saccade run configs/aguirre_interest.yaml --out out/aguirre
 #   saccade run configs/aguirre_interest.yaml --out out/aguirre --set camera.end=5   (5 s)
 # Run on recordings (what configs/examples/sim_record_bumblebee.yaml writes: left/ and right/
-# image folders of rectified pairs, or one side-by-side video, and the calibration):
+# folders of rectified image pairs; `--set camera.video=FILE` for one side-by-side video):
 #   saccade run configs/aguirre_interest.yaml --out out/aguirre-rec \
 #     --set camera.backend=file --set camera.left=rec/recording/bumblebee/left \
-#     --set camera.right=rec/recording/bumblebee/right --set points.calibration=rec/stereo.yml
-# (paths given with --set are relative to the current directory; without a calibration the
-# reprojection takes the images' intrinsics and the Bumblebee2's 12 cm baseline).
+#     --set camera.right=rec/recording/bumblebee/right
+# (paths given with --set are relative to the current directory). Without a calibration the
+# reprojection takes the images' intrinsics and the Bumblebee2's 12 cm baseline; a recording's
+# OpenCV stereo calibration (its Q) is given with --set points.calibration=FILE.
 saccade: 1
 name: aguirre_interest
 mode: replay
