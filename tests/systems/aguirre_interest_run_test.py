@@ -2,8 +2,9 @@
 """System 2 (Aguirre et al.): configs/aguirre_interest.yaml end to end on a window of the
 simulated approach scene (configs/scenes/approach.yaml), checked against the simulator's truth.
 
-`saccade run` on seconds START..END, with the camera's truth recorded beside it (one more
-jsonl_writer added by a copy of the config); then:
+`saccade run` on seconds START..END (default 3..8: anna walks from 4 m to 1.2 m looking at the
+robot, the others stand looking away), with the camera's truth recorded beside it (one more
+jsonl_writer, added by a copy of the config in WORKDIR); then:
 1. every line of aguirre_interest.jsonl parses, one objects record per frame that has tracked
    people, each person with an id >= 1, a position, a head-pose label A, B or C, attention in
    [0, 1] and interest in [0, 1];
@@ -64,15 +65,16 @@ def main():
     graph["nodes"]["truth_log"] = {"plugin": "saccade.io.jsonl_writer",
                                    "inputs": {"text": "camera.truth"},
                                    "params": {"path": "truth.jsonl"}}
-    # the copy lies beside the original so that its relative paths (scene, models) still hold
-    copy = os.path.join(os.path.dirname(os.path.abspath(config)), f".aguirre_run_test_{os.getpid()}.yaml")
+    # the copy lies in WORKDIR, its paths relative to the config's folder made absolute
+    base = os.path.dirname(os.path.abspath(config))
+    for node, param in (("camera", "scene"), ("pca", "model"), ("head_pose", "model")):
+        params = graph["nodes"][node]["params"]
+        params[param] = os.path.join(base, params[param])
+    copy = os.path.join(work, "aguirre_interest.yaml")
     with open(copy, "w") as f:
         yaml.safe_dump(graph, f, sort_keys=False)
-    try:
-        p = subprocess.run([saccade, "run", copy, "--out", work, "--set", f"camera.start={start}",
-                            "--set", f"camera.end={end}"], capture_output=True, text=True)
-    finally:
-        os.remove(copy)
+    p = subprocess.run([saccade, "run", copy, "--out", work, "--set", f"camera.start={start}",
+                        "--set", f"camera.end={end}"], capture_output=True, text=True)
     check(p.returncode == 0, f"saccade run exits 0 (got {p.returncode}) {p.stderr[-2000:]}")
     if p.returncode != 0:
         sys.exit(1)
