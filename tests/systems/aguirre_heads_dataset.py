@@ -157,7 +157,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("saccade")
     ap.add_argument("out")
-    ap.add_argument("--variants", type=int, default=4)
+    ap.add_argument("--variants", type=int, default=8)
     ap.add_argument("--end", type=float, default=30.0, help="seconds of each variant")
     ap.add_argument("--fps", type=float, default=10.0)
     ap.add_argument("--period", type=float, default=2.0, help="seconds between head turns")
