@@ -46,13 +46,6 @@ namespace {
 
 constexpr size_t kMinCapacity = 64;
 
-void set_attribute(saccade_object_t& o, const char* name, float value) {
-  saccade_attribute_t& a = o.attributes[o.attribute_count++];
-  std::strncpy(a.name, name, SACCADE_NAME_SIZE - 1);
-  a.name[SACCADE_NAME_SIZE - 1] = '\0';
-  a.value = value;
-}
-
 class Boxes : public Node {
  public:
   static Description describe() {

@@ -58,13 +58,6 @@ namespace {
 
 constexpr int64_t kMaxFoci = 64;
 
-void set_attribute(saccade_object_t& o, const char* name, float value) {
-  saccade_attribute_t& a = o.attributes[o.attribute_count++];
-  std::strncpy(a.name, name, SACCADE_NAME_SIZE - 1);
-  a.name[SACCADE_NAME_SIZE - 1] = '\0';
-  a.value = value;
-}
-
 class Foa : public Node {
  public:
   static Description describe() {

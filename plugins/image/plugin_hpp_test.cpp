@@ -1,6 +1,7 @@
 // Tests of the C++ authoring layer (sdk/include/saccade/plugin.hpp) and the cv::Mat views
 // (opencv.hpp), through the real ABI: the probe library built from plugin_hpp_probe.cpp and the
 // saccade_image library are loaded with saccade::host::Library like any plugin.
+#include <saccade/plugin.hpp>
 #include <saccade/test/harness.hpp>
 
 #include <cmath>
@@ -267,4 +268,33 @@ TEST_CASE("opencv.hpp: views share the packet's memory and honour the stride") {
     CHECK(contains(e.what(), "pixel format 42 has no OpenCV type"));
   }
   CHECK_THROWS_AS(saccade::pixel_format_of(CV_64FC2), saccade::Error);
+}
+
+TEST_CASE("plugin.hpp: set_attribute overwrites by name, appends, and refuses a full object") {
+  saccade_object_t o{};
+  o.id = 7;
+  saccade::set_attribute(o, "distance", 2.5f);
+  saccade::set_attribute(o, "angle", -10.0f);
+  saccade::set_attribute(o, "distance", 3.0f);
+  REQUIRE(o.attribute_count == 2);
+  CHECK(std::string(o.attributes[0].name) == "distance");
+  CHECK(o.attributes[0].value == 3.0f);
+  CHECK(std::string(o.attributes[1].name) == "angle");
+  // A name of SACCADE_NAME_SIZE characters or more is cut and stays NUL-terminated.
+  const std::string long_name(SACCADE_NAME_SIZE + 5, 'x');
+  saccade::set_attribute(o, long_name.c_str(), 1.0f);
+  CHECK(std::string(o.attributes[2].name) == long_name.substr(0, SACCADE_NAME_SIZE - 1));
+  for (int k = 3; k < SACCADE_OBJECT_MAX_ATTRIBUTES; ++k)
+    saccade::set_attribute(o, ("a" + std::to_string(k)).c_str(), float(k));
+  REQUIRE(o.attribute_count == SACCADE_OBJECT_MAX_ATTRIBUTES);
+  saccade::set_attribute(o, "a3", 30.0f);  // overwriting still works on a full object
+  CHECK(o.attributes[3].value == 30.0f);
+  try {
+    saccade::set_attribute(o, "interest", 0.5f);
+    FAIL("expected an Error");
+  } catch (const saccade::Error& e) {
+    CHECK(e.status() == SACCADE_ERROR_BAD_INPUT);
+    CHECK(std::string(e.what()) == "object 7 already has 8 attributes, no room for 'interest'");
+  }
+  CHECK(o.attribute_count == SACCADE_OBJECT_MAX_ATTRIBUTES);
 }

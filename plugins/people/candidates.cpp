@@ -67,13 +67,6 @@ std::pair<double, double> range_param(const Params& p, const char* name) {
   return {v[0], v[1]};
 }
 
-void set_attribute(saccade_object_t& o, const char* name, float value) {
-  saccade_attribute_t& a = o.attributes[o.attribute_count++];
-  std::strncpy(a.name, name, SACCADE_NAME_SIZE - 1);
-  a.name[SACCADE_NAME_SIZE - 1] = '\0';
-  a.value = value;
-}
-
 struct Camera {
   double fx, fy, cx, cy, width, height;
   double r[9], t[3];  // robot_T_camera

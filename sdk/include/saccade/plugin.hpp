@@ -78,6 +78,32 @@ class Error : public std::runtime_error {
   saccade_status_t status_;
 };
 
+// ---------------------------------------------------------------------------------------------
+// Objects
+// ---------------------------------------------------------------------------------------------
+
+// Sets attribute `name` of `o` to `value`: overwrites the attribute when `o` has it, else
+// appends it. A name longer than SACCADE_NAME_SIZE - 1 is cut. An object that already holds
+// SACCADE_OBJECT_MAX_ATTRIBUTES other attributes is an Error (SACCADE_ERROR_BAD_INPUT) naming
+// the object and the attribute.
+// [any-thread] (touches only `o`)
+inline void set_attribute(saccade_object_t& o, const char* name, float value) {
+  for (uint32_t k = 0; k < o.attribute_count && k < SACCADE_OBJECT_MAX_ATTRIBUTES; ++k)
+    if (std::strncmp(o.attributes[k].name, name, SACCADE_NAME_SIZE - 1) == 0) {
+      o.attributes[k].value = value;
+      return;
+    }
+  if (o.attribute_count >= SACCADE_OBJECT_MAX_ATTRIBUTES)
+    throw Error(SACCADE_ERROR_BAD_INPUT,
+                "object " + std::to_string(o.id) + " already has " +
+                    std::to_string(SACCADE_OBJECT_MAX_ATTRIBUTES) + " attributes, no room for '" +
+                    name + "'");
+  saccade_attribute_t& a = o.attributes[o.attribute_count++];
+  std::memset(a.name, 0, SACCADE_NAME_SIZE);
+  std::strncpy(a.name, name, SACCADE_NAME_SIZE - 1);
+  a.value = value;
+}
+
 namespace detail {
 // An error whose message the host already holds (a host allocation returned NULL).
 class Reported : public Error {
