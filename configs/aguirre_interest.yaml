@@ -13,11 +13,8 @@
 #          -> SVM head pose A (frontal), B (slightly turned), C (looking away)
 #   Eq. 1  HP(t) = alpha HP(t-1) + (1 - alpha) SvmOut_t, alpha = 0.3, A = 1, B = 0.5, C = 0
 #   §3.2   Mamdani system Distance, Angle, Attention -> Interest (configs/rules/interest.fll:
-#          Table 1 and the 27 rules, minimum implication, centroid): NOT IN THIS GRAPH YET.
-#          saccade.fuzzy.engine reads Distance and Angle from object attributes, and
-#          saccade.track.people gives its tracks only vx, vy and missed: the candidates'
-#          distance and angle are not passed on, so the interest stage (below, commented out)
-#          would refuse every person. It goes in when the tracker keeps them.
+#          Table 1 and the 27 rules, minimum implication, centroid), on each track's distance
+#          and angle (of its filtered position, from the robot's centre) and its attention
 #
 # Head-pose model: configs/models/aguirre_pca.yml + aguirre_headpose.svm, trained by
 # `saccade train` on head crops of simulated people (tests/systems/aguirre_heads_dataset.py;
@@ -33,8 +30,8 @@
 #                                 person's id, position (x forward, y left on the floor from
 #                                 the robot's centre, m; z = head top), head box, label = the
 #                                 head-pose class, score = its share of the SVM votes,
-#                                 attributes attention HP(t), vx, vy, missed (distance =
-#                                 hypot(x, y), angle = atan2(y, x); interest: see §3.2 above)
+#                                 attributes vx, vy, missed, distance (m), angle (deg,
+#                                 + = left), attention HP(t) and interest
 #   aguirre_candidates.jsonl      per frame the human-like objects with their face test and
 #                                 their attributes distance (m) and angle (deg, + = left)
 #
@@ -148,12 +145,12 @@ nodes:
     inputs: { objects: head_pose.labeled }
     params: { alpha: 0.3, from: label, classes: "A=1, B=0.5, C=0", output: attention }
 
-  # §3.2: interest, once the tracks carry distance and angle (see the header):
-  # interest:
-  #   plugin: saccade.fuzzy.engine
-  #   inputs: { objects: attention.smoothed }
-  #   params: { rules: rules/interest.fll, inputs: "Distance=distance, Angle=angle,
-  #             Attention=attention", outputs: "Interest=interest" }
+  # §3.2: interest from the track's distance and angle and the attention HP(t).
+  interest:
+    plugin: saccade.fuzzy.engine
+    inputs: { objects: attention.smoothed }
+    params: { rules: rules/interest.fll, inputs: "Distance=distance, Angle=angle,
+              Attention=attention", outputs: "Interest=interest" }
 
   # Outputs.
   view_tracks:
@@ -173,7 +170,7 @@ nodes:
     params: { path: aguirre_interest.avi, fourcc: MJPG, fps: 30 }
   people_log:
     plugin: saccade.io.jsonl_writer
-    inputs: { objects: attention.smoothed }
+    inputs: { objects: interest.rated }
     params: { path: aguirre_interest.jsonl }
   candidates_log:
     plugin: saccade.io.jsonl_writer

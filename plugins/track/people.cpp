@@ -24,8 +24,10 @@
 //        (optional; BGR8, RGB8 or GRAY8, the image the boxes refer to: histograms of bins³ bins
 //        for colour, bins for gray) → out `tracks`: the confirmed tracks, by id: id, label
 //        "person", score = L of this frame's assignment (0 when coasting), position = filtered
-//        x, y and the last z, box = the last assigned detection's, attributes vx, vy (m/s) and
-//        missed (frames since the last detection). Detections without a position, or with a
+//        x, y and the last z, box = the last assigned detection's, attributes vx, vy (m/s),
+//        missed (frames since the last detection), distance (m, from the robot's centre) and
+//        angle (degrees, atan2(y, x): 0 straight ahead, + to the left), both of the filtered
+//        position, as saccade.people.candidates defines them. Detections without a position, or with a
 //        coordinate not finite or beyond ±10 km, are ignored.
 // Params:
 //   position_noise   float m 0.001..10 (default 0.1): measurement noise σ of a floor position
@@ -60,6 +62,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <optional>
 #include <vector>
 
@@ -115,7 +118,8 @@ class People : public Node {
                    .doc("The image the boxes refer to, for the torso colour histograms."))
         .output(Port::of("tracks", SACCADE_TYPE_OBJECTS)
                     .doc("Confirmed tracks by id: filtered position, last box, attributes vx, vy "
-                         "(m/s) and missed (frames)."))
+                         "(m/s), missed (frames), distance (m) and angle (degrees) of the "
+                         "filtered position."))
         .param(Param::Float("position_noise", 0.1).range(0.001, 10).unit("m").doc(
             "Measurement noise sigma of a detection's floor position."))
         .param(Param::Float("acceleration", 2.0).range(0.001, 100).unit("m/s^2").doc(
@@ -400,6 +404,12 @@ class People : public Node {
       set_attribute(o, "vx", t.filter.statePost.at<float>(2), "tracks", k);
       set_attribute(o, "vy", t.filter.statePost.at<float>(3), "tracks", k);
       set_attribute(o, "missed", static_cast<float>(t.misses), "tracks", k);
+      // As saccade.people.candidates defines them, from the filtered position: the fuzzy
+      // interest rules downstream read them per track.
+      const double x = o.position[0], y = o.position[1];
+      set_attribute(o, "distance", static_cast<float>(std::hypot(x, y)), "tracks", k);
+      set_attribute(o, "angle", static_cast<float>(std::atan2(y, x) * 180.0 / std::numbers::pi),
+                    "tracks", k);
       ++k;
     }
     out->count = count;

@@ -90,6 +90,13 @@ std::vector<TrackOut> tracks_of(const PacketRef& p) {
         reinterpret_cast<const uint8_t*>(list.items) + size_t(k) * list.item_size);
     CHECK(std::string(o.label) == "person");
     CHECK((o.flags & SACCADE_OBJECT_HAS_POSITION) != 0);
+    // distance and angle of the filtered position, by hand
+    CHECK(attribute(o, "distance") ==
+          doctest::Approx(std::sqrt(o.position[0] * o.position[0] + o.position[1] * o.position[1]))
+              .epsilon(1e-5));
+    CHECK(attribute(o, "angle") ==
+          doctest::Approx(std::atan2(o.position[1], o.position[0]) * 57.29577951308232)
+              .epsilon(1e-5));
     out.push_back({o.id, o.position[0], o.position[1], attribute(o, "vx"), attribute(o, "vy"),
                    attribute(o, "missed")});
   }

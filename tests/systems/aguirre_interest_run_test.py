@@ -40,10 +40,8 @@ ROBOT = (2.0, 5.0)   # the approach scene's robot position, facing +x
 MOUNT_X = 0.1        # the Bumblebee mount, forward of the robot's centre
 FPS = 30
 MATCH_M = 0.5
-# The attributes the fuzzy stage adds. Empty while saccade.track.people does not pass the
-# candidates' distance and angle on to its tracks (the fuzzy engine reads attributes only), so
-# that the config has no interest stage yet (docs/systems.md §2).
-INTEREST = ()
+# The attributes the tracker (distance, angle) and the fuzzy stage (interest) add.
+INTEREST = ("interest",)
 failures = []
 
 
@@ -67,7 +65,8 @@ def main():
                                    "params": {"path": "truth.jsonl"}}
     # the copy lies in WORKDIR, its paths relative to the config's folder made absolute
     base = os.path.dirname(os.path.abspath(config))
-    for node, param in (("camera", "scene"), ("pca", "model"), ("head_pose", "model")):
+    for node, param in (("camera", "scene"), ("pca", "model"), ("head_pose", "model"),
+                        ("interest", "rules")):
         params = graph["nodes"][node]["params"]
         params[param] = os.path.join(base, params[param])
     copy = os.path.join(work, "aguirre_interest.yaml")
@@ -109,17 +108,20 @@ def main():
             a = o.get("attributes", {})
             ok = (o["id"] >= 1 and "position" in o and o["label"] in ("A", "B", "C")
                   and all(isinstance(a.get(k), (int, float)) and 0.0 <= a[k] <= 1.0
-                          for k in ("attention",) + INTEREST))
+                          for k in ("attention",) + INTEREST)
+                  and all(isinstance(a.get(k), (int, float)) for k in ("distance", "angle")))
             if not ok:
                 if well_formed:
                     check(False, f"person record well formed: {json.dumps(o)}")
                 well_formed = False
                 continue
             x, y = o["position"][0], o["position"][1]
-            # distance and angle from the robot's centre as interest.fll reads them; from the
-            # position where the tracks do not carry them (see INTEREST)
-            distance = a.get("distance", math.hypot(x, y))
-            angle = a.get("angle", math.degrees(math.atan2(y, x)))
+            # distance and angle from the robot's centre, as interest.fll reads them: the
+            # tracker's attributes must be those of the filtered position
+            distance, angle = a["distance"], a["angle"]
+            check(abs(distance - math.hypot(x, y)) < 1e-3
+                  and abs(angle - math.degrees(math.atan2(y, x))) < 1e-2,
+                  f"distance and angle are those of the position: {json.dumps(o)}")
             if not people:
                 continue
             wx, wy = ROBOT[0] + x, ROBOT[1] + y
