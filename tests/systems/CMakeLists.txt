@@ -10,7 +10,7 @@ if(TARGET saccade AND TARGET saccade_drivers AND TARGET saccade_io)
                    $<TARGET_FILE:saccade> ${CMAKE_SOURCE_DIR}/configs/ratajczak2016.yaml
                    ${CMAKE_SOURCE_DIR}/configs/scenes/living_room.yaml
                    ${CMAKE_CURRENT_BINARY_DIR}/ratajczak2016_run)
-  set_tests_properties(ratajczak2016_run PROPERTIES TIMEOUT 600)
+  set_tests_properties(ratajczak2016_run PROPERTIES TIMEOUT 600 LABELS systems)
 endif()
 
 # System 1's evaluation (docs/systems.md): the paper's Table II on the simulated evaluation set
