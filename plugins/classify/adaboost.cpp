@@ -29,6 +29,7 @@
 //     inputs: { features: haar.features, objects: foa.foci }
 //     params: { model: models/bilas_objects.txt }
 #include "adaboost_model.hpp"
+#include "training_set.hpp"
 
 #include <saccade/plugin.hpp>
 
@@ -182,43 +183,22 @@ class AdaBoost : public Node {
 
   // saccade.ext.train/1: samples are kept and the model fitted in train_fit.
   void train_begin(const std::vector<std::string>& classes, uint32_t sample_count) {
-    train_classes_ = classes;
-    samples_.clear();
-    labels_.clear();
-    sample_width_ = 0;
-    if (sample_count > 0 && sample_count < (1u << 20)) labels_.reserve(sample_count);
+    training_.begin(classes, sample_count);
   }
-  void train_add(Context& ctx, uint32_t label) {
-    const saccade_vector_t& v = ctx.input("features").latest().vector();
-    if (v.count == 0 || !v.data)
-      throw Error(SACCADE_ERROR_BAD_INPUT, "input 'features': empty feature vector");
-    Input objects = ctx.input("objects");
-    if (objects.present() && objects.latest().objects().count != 1)
-      throw Error(SACCADE_ERROR_BAD_INPUT,
-                  "input 'objects': a training sample is one row, got " +
-                      std::to_string(objects.latest().objects().count) + " objects");
-    if (sample_width_ == 0) sample_width_ = v.count;
-    if (v.count != sample_width_)
-      throw Error(SACCADE_ERROR_BAD_INPUT,
-                  "input 'features': " + std::to_string(v.count) + " values, the first sample had " +
-                      std::to_string(sample_width_));
-    samples_.insert(samples_.end(), v.data, v.data + v.count);
-    labels_.push_back(label);
-  }
+  void train_add(Context& ctx, uint32_t label) { training_.add(ctx, label); }
   void train_fit() {
-    if (labels_.empty()) throw Error(SACCADE_ERROR_INVALID_ARGUMENT, "fit: no sample was added");
+    if (training_.labels.empty()) throw Error(SACCADE_ERROR_INVALID_ARGUMENT, "fit: no sample was added");
     TrainOptions options;
     options.rounds = rounds_;
     options.progress = [this](double f) { progress(f, "boosting"); };
     AdaBoostModel fitted =
-        AdaBoostModel::train(train_classes_, sample_width_, samples_, labels_, options);
+        AdaBoostModel::train(training_.classes, training_.width, training_.samples, training_.labels, options);
     info("trained " + std::to_string(fitted.classes().size()) + " classes on " +
-         std::to_string(labels_.size()) + " samples of " + std::to_string(sample_width_) +
-         " features; training error " + std::to_string(fitted.error_rate(samples_, labels_)) +
+         std::to_string(training_.labels.size()) + " samples of " + std::to_string(training_.width) +
+         " features; training error " + std::to_string(fitted.error_rate(training_.samples, training_.labels)) +
          ", " + std::to_string(fitted.used().size()) + " features used");
     set_model(std::move(fitted));
-    samples_ = {};
-    labels_ = {};
+    training_.release();
   }
 
  private:
@@ -261,10 +241,7 @@ class AdaBoost : public Node {
   std::vector<char> score_names_, confidence_names_;
   std::vector<uint32_t> winners_;
   // Training session.
-  std::vector<std::string> train_classes_;
-  std::vector<float> samples_;
-  std::vector<uint32_t> labels_;
-  uint32_t sample_width_ = 0;
+  TrainingSet training_;
 };
 
 }  // namespace

@@ -45,6 +45,7 @@
 //     inputs: { features: pca.projection, objects: tracker.people }
 //     params: { model: models/head_pose.model }
 #include "svm_model_file.hpp"
+#include "training_set.hpp"
 
 #include <saccade/plugin.hpp>
 
@@ -281,62 +282,38 @@ class Svm : public Node {
 
   // saccade.ext.train/1: samples are kept and libsvm trains in train_fit.
   void train_begin(const std::vector<std::string>& classes, uint32_t sample_count) {
-    train_classes_ = classes;
-    samples_.clear();
-    labels_.clear();
-    sample_width_ = 0;
-    if (sample_count > 0 && sample_count < (1u << 20)) labels_.reserve(sample_count);
+    training_.begin(classes, sample_count);
   }
-  void train_add(Context& ctx, uint32_t label) {
-    const saccade_vector_t& v = ctx.input("features").latest().vector();
-    if (v.count == 0 || !v.data)
-      throw Error(SACCADE_ERROR_BAD_INPUT, "input 'features': empty feature vector");
-    Input objects = ctx.input("objects");
-    if (objects.present() && objects.latest().objects().count != 1)
-      throw Error(SACCADE_ERROR_BAD_INPUT,
-                  "input 'objects': a training sample is one row, got " +
-                      std::to_string(objects.latest().objects().count) + " objects");
-    if (sample_width_ == 0) sample_width_ = v.count;
-    if (v.count != sample_width_)
-      throw Error(SACCADE_ERROR_BAD_INPUT,
-                  "input 'features': " + std::to_string(v.count) + " values, the first sample had " +
-                      std::to_string(sample_width_));
-    for (uint32_t j = 0; j < v.count; ++j)
-      if (!std::isfinite(v.data[j]))
-        throw Error(SACCADE_ERROR_BAD_INPUT,
-                    "input 'features': element " + std::to_string(j) + " is not finite");
-    samples_.insert(samples_.end(), v.data, v.data + v.count);
-    labels_.push_back(label);
-  }
+  void train_add(Context& ctx, uint32_t label) { training_.add(ctx, label); }
   void train_fit() {
-    if (labels_.empty()) throw Error(SACCADE_ERROR_INVALID_ARGUMENT, "fit: no sample was added");
-    std::vector<size_t> per_class(train_classes_.size(), 0);
-    for (uint32_t l : labels_) ++per_class[l];
+    if (training_.labels.empty()) throw Error(SACCADE_ERROR_INVALID_ARGUMENT, "fit: no sample was added");
+    std::vector<size_t> per_class(training_.classes.size(), 0);
+    for (uint32_t l : training_.labels) ++per_class[l];
     for (size_t k = 0; k < per_class.size(); ++k)
       if (per_class[k] == 0)
         throw Error(SACCADE_ERROR_INVALID_ARGUMENT,
-                    "fit: class '" + train_classes_[k] + "' has no training sample");
+                    "fit: class '" + training_.classes[k] + "' has no training sample");
 
     // libsvm labels: the class names themselves when all are integers, else k + 1.
-    std::vector<int> class_label(train_classes_.size());
+    std::vector<int> class_label(training_.classes.size());
     bool numeric = true;
-    for (size_t k = 0; k < train_classes_.size(); ++k)
-      numeric = numeric && is_label_text(train_classes_[k], class_label[k]);
+    for (size_t k = 0; k < training_.classes.size(); ++k)
+      numeric = numeric && is_label_text(training_.classes[k], class_label[k]);
     if (!numeric)
       for (size_t k = 0; k < class_label.size(); ++k) class_label[k] = int(k + 1);
 
-    const size_t n = labels_.size();
+    const size_t n = training_.labels.size();
     std::vector<double> y(n);
     std::vector<svm_node*> x(n);
     std::vector<size_t> start(n);
     std::vector<svm_node> space;
     for (size_t i = 0; i < n; ++i) {
       start[i] = space.size();
-      const float* row = samples_.data() + i * sample_width_;
-      for (uint32_t j = 0; j < sample_width_; ++j)
+      const float* row = training_.samples.data() + i * training_.width;
+      for (uint32_t j = 0; j < training_.width; ++j)
         if (row[j] != 0.0f) space.push_back({int(j + 1), double(row[j])});
       space.push_back({-1, 0.0});
-      y[i] = class_label[labels_[i]];
+      y[i] = class_label[training_.labels[i]];
     }
     for (size_t i = 0; i < n; ++i) x[i] = space.data() + start[i];
     svm_problem problem{int(n), y.data(), x.data()};
@@ -346,7 +323,7 @@ class Svm : public Node {
     param.svm_type = C_SVC;
     param.kernel_type = kernels[kernel_];
     param.degree = degree_;
-    param.gamma = gamma_ > 0 ? gamma_ : 1.0 / double(sample_width_);
+    param.gamma = gamma_ > 0 ? gamma_ : 1.0 / double(training_.width);
     param.coef0 = coef0_;
     param.cache_size = 100;
     param.eps = 1e-3;
@@ -388,15 +365,14 @@ class Svm : public Node {
     svm_get_labels(m.model.get(), m.labels.data());
     for (int l : m.labels)
       for (size_t k = 0; k < class_label.size(); ++k)
-        if (class_label[k] == l) m.names.push_back(train_classes_[k]);
+        if (class_label[k] == l) m.names.push_back(training_.classes[k]);
     m.has_probability = svm_check_probability_model(m.model.get()) != 0;
     info("trained " + std::to_string(m.labels.size()) + " classes on " + std::to_string(n) +
-         " samples of " + std::to_string(sample_width_) + " features: " +
+         " samples of " + std::to_string(training_.width) + " features: " +
          std::to_string(svm_get_nr_sv(m.model.get())) + " support vectors");
     progress(1.0, "libsvm training");
     set_model(std::move(m));
-    samples_ = {};
-    labels_ = {};
+    training_.release();
   }
 
  private:
@@ -494,10 +470,7 @@ class Svm : public Node {
   std::vector<uint32_t> winners_;
   std::vector<float> scores_;
   // Training session.
-  std::vector<std::string> train_classes_;
-  std::vector<float> samples_;
-  std::vector<uint32_t> labels_;
-  uint32_t sample_width_ = 0;
+  TrainingSet training_;
 };
 
 }  // namespace
