@@ -4,7 +4,7 @@
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
 
 set(SACCADE_IO_NODES video_source image_sequence_source wav_source image_writer video_writer
-  jsonl_writer wav_writer overlay)
+  jsonl_writer wav_writer overlay text_source)
 set(_io_sources plugin.cpp)
 foreach(node ${SACCADE_IO_NODES})
   list(APPEND _io_sources ${node}.cpp)
