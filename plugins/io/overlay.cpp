@@ -1,6 +1,6 @@
 // saccade.io.overlay — renders what a pipeline found onto its camera image, for viewing and
 // recording: a GRAY32F map (saliency, attention) blended as a heat map, then boxes or ellipses,
-// labels and scores of objects.
+// ids, labels and scores of objects, and bars for numeric attributes (attention, interest).
 //
 // Ports: in `image` (GRAY8, BGR8, RGB8), in `objects` (optional), in `map` (GRAY32F, optional)
 //        → out `rendered` (BGR8, the input's size).
@@ -11,9 +11,24 @@
 //   thickness   int 1..20 (default 2): line thickness in pixels
 //   shape       enum auto|box|ellipse (default auto): auto draws the ellipse inscribed in the
 //               box for objects with an attribute `ellipse` > 0, the box otherwise
+//   ids         bool (default false): write the object's id first ("#3 person 0.87"); objects
+//               with id < 0 get none
 //   labels      bool (default true): write "label" (or "#id" without a label) above the shape
 //   scores      bool (default true): append the score ("person 0.87")
 //   font_scale  float (default 0.5)
+//   bars        string (default "" = none): "name, name, ..." attributes drawn as horizontal bars
+//               (at most 8 distinct names of at most 31 bytes)
+//   bar_range   float list of 2 (default 0, 1): the values of an empty and a full bar
+//   bar_length  int 4..1000 px (default 40), bar_height int 1..100 px (default 4)
+// Bars: one row per name of `bars`, in that order, for each object that has the attribute with
+// a finite value (an object without it gets no bar for it and the rows below move up): the
+// first round(f·bar_length) pixels of the bar_length x bar_height bar are in `color`, the rest
+// in a quarter of it, f = (value − lo)/(hi − lo) clamped to [0, 1]; right of the bar,
+// "name value" (the value unclamped, 2 decimals). Rows are bar_height or the text's height
+// apart, whichever is larger, plus 2 px. The rows' block starts thickness + 2 px right of the
+// box, or as far left of it when it does not fit on the right, or is moved into the image when
+// it fits neither side; its top is the box's top, moved into the image if the block would
+// cross the top or bottom edge.
 // The heat map: the map's finite values are scaled linearly so that its minimum is 0 and its
 // maximum 255 (a constant map gives 0; NaN counts as the minimum), resized bilinearly to the
 // image if its size differs, colored with the map's 256-entry table, then blended. Boxes are drawn from (x, y) to
@@ -22,17 +37,64 @@
 //   view:
 //     plugin: saccade.io.overlay
 //     inputs: { image: camera.image, map: saliency.map, objects: tracker.objects }
-//     params: { alpha: 0.4, colormap: jet, shape: auto }
+//     params: { alpha: 0.4, colormap: jet, shape: auto, ids: true, bars: "attention, interest" }
 #include "io_support.hpp"
 
 #include <saccade/opencv.hpp>
 
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
 
 namespace saccade::io {
+namespace overlay_detail {
+
+std::string trim(const std::string& s) {
+  const size_t b = s.find_first_not_of(" \t\r\n");
+  if (b == std::string::npos) return "";
+  return s.substr(b, s.find_last_not_of(" \t\r\n") - b + 1);
+}
+
+// "attention, interest" -> {"attention", "interest"}; "" -> none.
+std::vector<std::string> parse_bar_names(const std::string& text) {
+  std::vector<std::string> names;
+  if (trim(text).empty()) return names;
+  std::istringstream in(text);
+  int entry = 0;
+  for (std::string name; std::getline(in, name, ',');) {
+    ++entry;
+    name = trim(name);
+    if (name.empty())
+      throw std::invalid_argument("param 'bars': entry " + std::to_string(entry) + " of '" +
+                                  text + "' is empty (expected \"name, name, ...\")");
+    if (name.size() >= SACCADE_NAME_SIZE)
+      throw std::invalid_argument("param 'bars': attribute '" + name + "' is longer than " +
+                                  std::to_string(SACCADE_NAME_SIZE - 1) +
+                                  " bytes, so no attribute can match it");
+    if (std::find(names.begin(), names.end(), name) != names.end())
+      throw std::invalid_argument("param 'bars': attribute '" + name + "' twice");
+    names.push_back(name);
+  }
+  if (text.find_last_not_of(" \t\r\n") != std::string::npos &&
+      text[text.find_last_not_of(" \t\r\n")] == ',')
+    throw std::invalid_argument("param 'bars': '" + text + "' ends with an empty entry");
+  if (names.size() > SACCADE_OBJECT_MAX_ATTRIBUTES)
+    throw std::invalid_argument("param 'bars': " + std::to_string(names.size()) +
+                                " attributes, at most " +
+                                std::to_string(SACCADE_OBJECT_MAX_ATTRIBUTES) +
+                                " (an object holds no more)");
+  return names;
+}
+
+}  // namespace overlay_detail
+
 namespace {
 
 class Overlay : public Node {
@@ -67,18 +129,40 @@ class Overlay : public Node {
         .param(Param::Enum("shape", {"auto", "box", "ellipse"}, "auto")
                    .doc("auto: the ellipse inscribed in the box when the object has an "
                         "attribute `ellipse` > 0, else the box."))
+        .param(Param::Bool("ids", false).doc("Write each object's id (\"#3\") before its label."))
         .param(Param::Bool("labels", true).doc("Write each object's label above it."))
         .param(Param::Bool("scores", true).doc("Write each object's score after its label."))
-        .param(Param::Float("font_scale", 0.5).range(0.1, 10.0).doc("Text size."));
+        .param(Param::Float("font_scale", 0.5).range(0.1, 10.0).doc("Text size."))
+        .param(Param::String("bars", "").doc(
+            "Attributes drawn as labelled horizontal bars beside each object, \"name, name\"; "
+            "an object without one gets no bar for it."))
+        .param(Param::FloatList("bar_range", {0.0, 1.0})
+                   .count(2, 2)
+                   .doc("Values of an empty and a full bar (lo < hi); values beyond are clamped."))
+        .param(Param::Int("bar_length", 40).range(4, 1000).unit("px").doc("Full bar length."))
+        .param(Param::Int("bar_height", 4).range(1, 100).unit("px").doc("Bar thickness."));
   }
 
   explicit Overlay(const Params& p)
       : alpha_(p.get_float("alpha")),
         thickness_(int(p.get_int("thickness"))),
         shape_(p.get_enum_label("shape")),
+        ids_(p.get_bool("ids")),
         labels_(p.get_bool("labels")),
         scores_(p.get_bool("scores")),
-        font_scale_(p.get_float("font_scale")) {
+        font_scale_(p.get_float("font_scale")),
+        bar_names_(overlay_detail::parse_bar_names(p.get_string("bars"))),
+        bar_length_(int(p.get_int("bar_length"))),
+        bar_height_(int(p.get_int("bar_height"))) {
+    const auto range = p.get_list("bar_range");
+    bar_lo_ = range[0];
+    bar_hi_ = range[1];
+    if (!std::isfinite(bar_lo_) || !std::isfinite(bar_hi_) || !(bar_lo_ < bar_hi_)) {
+      std::ostringstream m;
+      m << "param 'bar_range': [" << bar_lo_ << ", " << bar_hi_
+        << "] must be two finite values lo < hi";
+      throw std::invalid_argument(m.str());
+    }
     const std::string map = p.get_enum_label("colormap");
     colormap_ = map == "turbo"     ? cv::COLORMAP_TURBO
                 : map == "inferno" ? cv::COLORMAP_INFERNO
@@ -91,7 +175,11 @@ class Overlay : public Node {
     for (int v = 0; v < 256; ++v) palette_[size_t(v)] = colored.at<cv::Vec3b>(0, v);
     const auto c = p.get_list("color");
     color_ = cv::Scalar(c[0], c[1], c[2]);
+    bar_rest_color_ = color_ * 0.25;
     text_.reserve(96);
+    bar_texts_.resize(bar_names_.size());
+    for (auto& t : bar_texts_) t.reserve(96);
+    bar_values_.resize(bar_names_.size());
   }
 
   void process(Context& ctx) {
@@ -169,7 +257,70 @@ class Overlay : public Node {
       } else {
         cv::rectangle(dst, p0, p1, color_, thickness_, cv::LINE_8);
       }
-      if (labels_ || scores_) draw_label(o, p0, dst);
+      if (ids_ || labels_ || scores_) draw_label(o, p0, dst);
+      if (!bar_names_.empty()) draw_bars(o, p0, p1, dst);
+    }
+  }
+
+  // Whether `o` has attribute `name` with a finite value, and that value.
+  static bool attribute_value(const saccade_object_t& o, const std::string& name, double& value) {
+    const uint32_t n = std::min<uint32_t>(o.attribute_count, SACCADE_OBJECT_MAX_ATTRIBUTES);
+    for (uint32_t a = 0; a < n; ++a)
+      if (strncmp(o.attributes[a].name, name.c_str(), SACCADE_NAME_SIZE) == 0) {
+        value = o.attributes[a].value;
+        return std::isfinite(value);
+      }
+    return false;
+  }
+
+  void draw_bars(const saccade_object_t& o, cv::Point p0, cv::Point p1, cv::Mat& dst) {
+    // The present bars' texts and the block's size, then its place, then the drawing.
+    size_t present = 0;
+    int text_width = 0, text_height = 0;
+    for (size_t b = 0; b < bar_names_.size(); ++b) {
+      double value = 0;
+      if (!attribute_value(o, bar_names_[b], value)) {
+        bar_texts_[b].clear();
+        continue;
+      }
+      char buffer[96];
+      std::snprintf(buffer, sizeof buffer, "%s %.2f", bar_names_[b].c_str(), value);
+      bar_texts_[b].assign(buffer);
+      bar_values_[b] = value;
+      int baseline = 0;
+      const cv::Size size =
+          cv::getTextSize(bar_texts_[b], cv::FONT_HERSHEY_SIMPLEX, font_scale_, 1, &baseline);
+      text_width = std::max(text_width, size.width);
+      text_height = std::max(text_height, size.height);
+      ++present;
+    }
+    if (present == 0) return;
+    const int gap = thickness_ + 2;
+    const int row = std::max(bar_height_, text_height) + 2;
+    const int block_w = bar_length_ + 3 + text_width, block_h = int(present) * row;
+    const int right = p1.x + gap, left = p0.x - gap - block_w;
+    const auto fits = [&](int at) { return at >= 0 && at + block_w <= dst.cols; };
+    const int x = fits(right)  ? right
+                  : fits(left) ? left
+                               : std::clamp(right, 0, std::max(0, dst.cols - block_w));
+    int y = std::clamp(p0.y, 0, std::max(0, dst.rows - block_h));
+    for (size_t b = 0; b < bar_names_.size(); ++b) {
+      if (bar_texts_[b].empty()) continue;
+      const double f = std::clamp((bar_values_[b] - bar_lo_) / (bar_hi_ - bar_lo_), 0.0, 1.0);
+      const int filled = int(std::lround(f * bar_length_));
+      const int bar_top = y + (row - bar_height_) / 2;
+      const int bar_bottom = bar_top + bar_height_ - 1;
+      if (filled > 0)
+        cv::rectangle(dst, cv::Point(x, bar_top), cv::Point(x + filled - 1, bar_bottom), color_,
+                      cv::FILLED, cv::LINE_8);
+      if (filled < bar_length_)
+        cv::rectangle(dst, cv::Point(x + filled, bar_top),
+                      cv::Point(x + bar_length_ - 1, bar_bottom), bar_rest_color_, cv::FILLED,
+                      cv::LINE_8);
+      const int baseline_y = y + (row + text_height) / 2;
+      cv::putText(dst, bar_texts_[b], cv::Point(x + bar_length_ + 3, baseline_y),
+                  cv::FONT_HERSHEY_SIMPLEX, font_scale_, color_, 1, cv::LINE_8);
+      y += row;
     }
   }
 
@@ -187,10 +338,13 @@ class Overlay : public Node {
     char buffer[96] = "";
     const int label_len = int(strnlen(o.label, SACCADE_NAME_SIZE));
     int n = 0;
+    if (ids_ && o.id >= 0)
+      n = std::snprintf(buffer, sizeof buffer, "#%lld", static_cast<long long>(o.id));
     if (labels_) {
       if (label_len > 0)
-        n = std::snprintf(buffer, sizeof buffer, "%.*s", label_len, o.label);
-      else if (o.id >= 0)
+        n += std::snprintf(buffer + n, sizeof buffer - size_t(n), "%s%.*s", n > 0 ? " " : "",
+                           label_len, o.label);
+      else if (o.id >= 0 && n == 0)
         n = std::snprintf(buffer, sizeof buffer, "#%lld", static_cast<long long>(o.id));
     }
     if (scores_ && std::isfinite(o.score))
@@ -206,8 +360,14 @@ class Overlay : public Node {
   double alpha_;
   int thickness_;
   std::string shape_;
-  bool labels_, scores_;
+  bool ids_, labels_, scores_;
   double font_scale_;
+  std::vector<std::string> bar_names_;
+  int bar_length_, bar_height_;
+  double bar_lo_ = 0, bar_hi_ = 1;
+  cv::Scalar bar_rest_color_;
+  std::vector<std::string> bar_texts_;  // this object's "name value", empty = no bar
+  std::vector<double> bar_values_;
   int colormap_;
   cv::Scalar color_;
   std::array<cv::Vec3b, 256> palette_;  // color of each heat level

@@ -1,6 +1,7 @@
 // Tests of saccade.io.overlay through the plugin ABI: box and ellipse pixels have the drawing
 // color where hand geometry puts them, and the heat map blend equals a hand computation with
-// cv::applyColorMap's color of each normalized value.
+// cv::applyColorMap's color of each normalized value; ids and bar texts equal cv::putText's
+// rendering at the documented place, bar lengths equal round(value / range · bar_length).
 #include <saccade/test/harness.hpp>
 
 #include <opencv2/imgproc.hpp>
@@ -131,4 +132,249 @@ TEST_CASE("overlay: a map that is not GRAY32F is refused naming the port") {
     CHECK(e.status() == SACCADE_ERROR_BAD_INPUT);
     CHECK(contains(e.what(), "input 'map': pixel format GRAY8 is not accepted (GRAY32F)"));
   }
+}
+
+namespace {
+struct OverlayObject {
+  int64_t id = 1;
+  const char* label = "";
+  float box[4] = {0, 0, 0, 0};
+  float score = NAN;
+  std::vector<std::pair<const char*, float>> attributes;
+};
+
+PacketRef overlay_objects(Harness& h, const std::vector<OverlayObject>& objects) {
+  PacketRef p = h.packets->objects(h.next_pool++, uint32_t(objects.size()));
+  saccade_objects_t& o = *p.objects();
+  o.count = uint32_t(objects.size());
+  for (size_t k = 0; k < objects.size(); ++k) {
+    saccade_object_t& a = o.items[k];
+    a = saccade_object_t{};
+    a.id = objects[k].id;
+    std::snprintf(a.label, SACCADE_NAME_SIZE, "%s", objects[k].label);
+    a.flags = SACCADE_OBJECT_HAS_BOX;
+    std::copy(objects[k].box, objects[k].box + 4, a.box);
+    a.score = objects[k].score;
+    a.attribute_count = uint32_t(objects[k].attributes.size());
+    for (size_t i = 0; i < objects[k].attributes.size(); ++i) {
+      std::snprintf(a.attributes[i].name, SACCADE_NAME_SIZE, "%s", objects[k].attributes[i].first);
+      a.attributes[i].value = objects[k].attributes[i].second;
+    }
+  }
+  return p;
+}
+
+cv::Mat render_overlay(Harness& h, const std::map<std::string, std::string>& params, const cv::Mat& image,
+               const std::vector<OverlayObject>& objects) {
+  auto node = h.make(kOverlayId, params);
+  return mat_of(node->process({{h.image(image, SACCADE_PIXEL_BGR8, 8)},
+                               {overlay_objects(h, objects)}, {}},
+                              0).outputs[0])
+      .clone();
+}
+
+// The columns of row `y` that have `color`, as [first, last] runs.
+std::vector<std::pair<int, int>> color_runs_in_row(const cv::Mat& m, int y, cv::Vec3b color) {
+  std::vector<std::pair<int, int>> runs;
+  for (int x = 0; x < m.cols; ++x) {
+    if (m.at<cv::Vec3b>(y, x) != color) continue;
+    if (!runs.empty() && runs.back().second == x - 1)
+      runs.back().second = x;
+    else
+      runs.emplace_back(x, x);
+  }
+  return runs;
+}
+
+// The run of `color_runs_in_row` that contains column `x`, or (-1, -1).
+std::pair<int, int> color_run_at(const cv::Mat& m, int y, int x, cv::Vec3b color) {
+  for (const auto& run : color_runs_in_row(m, y, color))
+    if (run.first <= x && x <= run.second) return run;
+  return {-1, -1};
+}
+
+// The rows of column `x` that have `color`.
+std::vector<int> color_rows_in_column(const cv::Mat& m, int x, cv::Vec3b color) {
+  std::vector<int> rows;
+  for (int y = 0; y < m.rows; ++y)
+    if (m.at<cv::Vec3b>(y, x) == color) rows.push_back(y);
+  return rows;
+}
+
+const std::map<std::string, std::string> kBarsOnly = {
+    {"color", "[0, 0, 255]"}, {"thickness", "1"}, {"labels", "false"}, {"scores", "false"},
+    {"bars", "attention"},    {"bar_length", "40"}, {"bar_height", "4"}};
+const cv::Vec3b kBarRed(0, 0, 255), kBarDarkRed(0, 0, 64), kBarGray(50, 50, 50);
+}  // namespace
+
+TEST_CASE("overlay: a bar's filled length is round(value / range · bar_length), beside the box") {
+  Harness h;
+  const cv::Mat gray(80, 300, CV_8UC3, cv::Scalar(50, 50, 50));
+  // Box from (10, 10) to (29, 29): the bar starts at 29 + thickness 1 + 2 = 32.
+  const cv::Mat m = render_overlay(h, kBarsOnly, gray, {{1, "", {10, 10, 20, 20}, NAN, {{"attention", 0.25f}}}});
+  const std::vector<int> bar_rows = color_rows_in_column(m, 33, kBarRed);
+  REQUIRE(bar_rows.size() == 4);  // bar_height
+  CHECK(bar_rows.back() - bar_rows.front() == 3);
+  CHECK(bar_rows.front() >= 10);  // starts at the box's top
+  const int y = bar_rows.front() + 1;
+  // 0.25 · 40 = 10 filled pixels, then 30 in a quarter of the color (255 / 4 = 63.75 -> 64).
+  CHECK(color_run_at(m, y, 32, kBarRed) == std::make_pair(32, 41));
+  CHECK(color_run_at(m, y, 42, kBarDarkRed) == std::make_pair(42, 71));
+  CHECK(m.at<cv::Vec3b>(y, 31) == kBarGray);
+  CHECK(m.at<cv::Vec3b>(y, 72) == kBarGray);
+
+  // bar_range [0, 2]: 0.7 -> 0.35 · 40 = 14; beyond the range is clamped: full and empty.
+  auto ranged = kBarsOnly;
+  ranged["bar_range"] = "[0, 2]";
+  const cv::Mat r = render_overlay(h, ranged, gray, {{1, "", {10, 10, 20, 20}, NAN, {{"attention", 0.7f}}}});
+  CHECK(color_run_at(r, y, 32, kBarRed) == std::make_pair(32, 45));
+  const cv::Mat full = render_overlay(h, kBarsOnly, gray, {{1, "", {10, 10, 20, 20}, NAN, {{"attention", 1.5f}}}});
+  CHECK(color_run_at(full, y, 32, kBarRed) == std::make_pair(32, 71));
+  CHECK(color_runs_in_row(full, y, kBarDarkRed).empty());
+  const cv::Mat empty = render_overlay(h, kBarsOnly, gray, {{1, "", {10, 10, 20, 20}, NAN, {{"attention", -3.0f}}}});
+  CHECK(color_run_at(empty, y, 32, kBarDarkRed) == std::make_pair(32, 71));
+  CHECK(m.at<cv::Vec3b>(y, 32) != empty.at<cv::Vec3b>(y, 32));
+}
+
+TEST_CASE("overlay: a bar's text is its name and value as cv::putText writes it right of the bar") {
+  Harness h;
+  const cv::Mat gray(80, 300, CV_8UC3, cv::Scalar(50, 50, 50));
+  const cv::Mat m = render_overlay(h, kBarsOnly, gray, {{1, "", {10, 10, 20, 20}, NAN, {{"attention", 0.25f}}}});
+  const int top = color_rows_in_column(m, 33, kBarRed).front();
+  // Expected: the same bar and box, and the text 3 px right of the bar, its baseline centred
+  // with the text height in the row (row = max(bar height, text height) + 2).
+  int baseline = 0;
+  const cv::Size text = cv::getTextSize("attention 0.25", cv::FONT_HERSHEY_SIMPLEX, 0.5, 1, &baseline);
+  const int row = std::max(4, text.height) + 2;
+  const int row_top = top - (row - 4) / 2;
+  CHECK(row_top == 10);
+  cv::Mat expected = gray.clone();
+  cv::rectangle(expected, {10, 10}, {29, 29}, cv::Scalar(0, 0, 255), 1, cv::LINE_8);
+  cv::rectangle(expected, {32, top}, {41, top + 3}, cv::Scalar(0, 0, 255), cv::FILLED);
+  cv::rectangle(expected, {42, top}, {71, top + 3}, cv::Scalar(0, 0, 64), cv::FILLED);
+  cv::putText(expected, "attention 0.25", {75, row_top + (row + text.height) / 2},
+              cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 255), 1, cv::LINE_8);
+  cv::Mat diff;
+  cv::absdiff(m, expected, diff);
+  CHECK(cv::countNonZero(diff.reshape(1)) == 0);
+  // and the text is really there: the region right of the bar is not the background
+  const cv::Mat text_region = m(cv::Rect(75, 10, text.width, row));
+  CHECK(cv::countNonZero(text_region.reshape(1) != 50) > 20);
+}
+
+TEST_CASE("overlay: an absent or NaN attribute gets no bar and the next bar moves up") {
+  Harness h;
+  const cv::Mat gray(80, 300, CV_8UC3, cv::Scalar(50, 50, 50));
+  auto two = kBarsOnly;
+  two["bars"] = "attention, interest";
+  const cv::Mat both = render_overlay(h, two, gray, {{1, "", {10, 10, 20, 20}, NAN,
+                                              {{"interest", 0.5f}, {"attention", 1.0f}}}});
+  // Two rows of 4 red pixels in the bar's first column.
+  const std::vector<int> rows_both = color_rows_in_column(both, 32, kBarRed);
+  REQUIRE(rows_both.size() == 8);
+  const int first_top = rows_both.front(), second_top = rows_both[4];
+  CHECK(second_top > first_top + 4);
+  // second row (interest = 0.5): 20 filled pixels
+  CHECK(color_run_at(both, second_top + 1, 32, kBarRed) == std::make_pair(32, 51));
+
+  const cv::Mat only_interest =
+      render_overlay(h, two, gray, {{1, "", {10, 10, 20, 20}, NAN, {{"interest", 0.5f}}}});
+  const std::vector<int> rows_one = color_rows_in_column(only_interest, 32, kBarRed);
+  REQUIRE(rows_one.size() == 4);
+  CHECK(rows_one.front() == first_top);  // interest takes the first row
+  CHECK(color_run_at(only_interest, first_top + 1, 32, kBarRed) == std::make_pair(32, 51));
+
+  // NaN or no attribute at all: nothing but the box, as without bars.
+  auto none = kBarsOnly;
+  none["bars"] = "";
+  const cv::Mat plain = render_overlay(h, none, gray, {{1, "", {10, 10, 20, 20}, NAN, {}}});
+  const cv::Mat nan_value =
+      render_overlay(h, two, gray, {{1, "", {10, 10, 20, 20}, NAN, {{"attention", NAN}, {"vx", 0.3f}}}});
+  const cv::Mat no_attribute = render_overlay(h, two, gray, {{1, "", {10, 10, 20, 20}, NAN, {}}});
+  cv::Mat diff;
+  cv::absdiff(plain, nan_value, diff);
+  CHECK(cv::countNonZero(diff.reshape(1)) == 0);
+  cv::absdiff(plain, no_attribute, diff);
+  CHECK(cv::countNonZero(diff.reshape(1)) == 0);
+}
+
+TEST_CASE("overlay: bars go left of a box at the right edge and stay inside the image") {
+  Harness h;
+  int baseline = 0;
+  const cv::Size text = cv::getTextSize("attention 0.50", cv::FONT_HERSHEY_SIMPLEX, 0.5, 1, &baseline);
+  const int block_w = 40 + 3 + text.width;
+  const int row = std::max(4, text.height) + 2;
+  const cv::Mat gray(80, 300, CV_8UC3, cv::Scalar(50, 50, 50));
+  // Box 240..279: no room on the right; the block ends thickness + 2 px left of the box.
+  const cv::Mat left = render_overlay(h, kBarsOnly, gray, {{1, "", {240, 20, 40, 40}, NAN, {{"attention", 0.5f}}}});
+  const int x_left = 240 - 3 - block_w;
+  const std::vector<int> rows = color_rows_in_column(left, x_left, kBarRed);
+  REQUIRE(rows.size() == 4);
+  CHECK(color_run_at(left, rows.front(), x_left, kBarRed) == std::make_pair(x_left, x_left + 19));
+
+  // A box at the bottom of an image too narrow for the block on either side: the block is moved
+  // into the image (x = image width - block width), its rows end at the image's bottom.
+  const cv::Mat narrow(60, block_w + 10, CV_8UC3, cv::Scalar(50, 50, 50));
+  const cv::Mat inside =
+      render_overlay(h, kBarsOnly, narrow, {{1, "", {3, 50, 10, 15}, NAN, {{"attention", 0.5f}}}});
+  const int x_in = narrow.cols - block_w;
+  CHECK(x_in == 10);
+  const std::vector<int> rows_in = color_rows_in_column(inside, x_in + 15, kBarRed);  // clear of the box
+  REQUIRE(rows_in.size() == 4);
+  const int y_in = rows_in.front();
+  CHECK(y_in == 60 - row + (row - 4) / 2);
+  CHECK(inside.at<cv::Vec3b>(y_in, x_in - 1) == kBarGray);
+  for (int x = x_in; x < x_in + 20; ++x) CHECK(inside.at<cv::Vec3b>(y_in, x) == kBarRed);
+  CHECK(inside.at<cv::Vec3b>(y_in, x_in + 20) == kBarDarkRed);
+}
+
+TEST_CASE("overlay: ids: true writes '#id' before the label; the default writes the label only") {
+  Harness h;
+  const cv::Mat black(60, 120, CV_8UC3, cv::Scalar(0, 0, 0));
+  const OverlayObject person{7, "person", {10, 30, 40, 20}, 0.9f, {{"attention", 0.5f}}};
+  const auto expected_with = [&](const std::string& text) {
+    cv::Mat e = black.clone();
+    cv::rectangle(e, {10, 30}, {49, 49}, cv::Scalar(0, 255, 0), 2, cv::LINE_8);
+    cv::putText(e, text, {10, 30 - 2 - 2}, cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 255, 0),
+                1, cv::LINE_8);
+    return e;
+  };
+  const auto same = [](const cv::Mat& a, const cv::Mat& b) {
+    cv::Mat diff;
+    cv::absdiff(a, b, diff);
+    return cv::countNonZero(diff.reshape(1)) == 0;
+  };
+  CHECK(same(render_overlay(h, {}, black, {person}), expected_with("person 0.90")));
+  CHECK(same(render_overlay(h, {{"ids", "true"}}, black, {person}), expected_with("#7 person 0.90")));
+  CHECK(same(render_overlay(h, {{"ids", "true"}, {"labels", "false"}, {"scores", "false"}}, black,
+                    {person}),
+             expected_with("#7")));
+  // Without a label, labels alone already write the id; ids does not write it twice.
+  OverlayObject unnamed = person;
+  unnamed.label = "";
+  CHECK(same(render_overlay(h, {{"ids", "true"}}, black, {unnamed}), expected_with("#7 0.90")));
+  CHECK(same(render_overlay(h, {}, black, {unnamed}), expected_with("#7 0.90")));
+  // An untracked object (id -1) has no id to write.
+  OverlayObject untracked = person;
+  untracked.id = -1;
+  CHECK(same(render_overlay(h, {{"ids", "true"}}, black, {untracked}), expected_with("person 0.90")));
+}
+
+TEST_CASE("overlay: bad bars and bar_range params are refused at create, naming them") {
+  Harness h;
+  CHECK(contains(h.create_error(kOverlayId, {{"bars", "attention,,interest"}}),
+                 "param 'bars': entry 2 of 'attention,,interest' is empty"));
+  CHECK(contains(h.create_error(kOverlayId, {{"bars", "attention,"}}),
+                 "param 'bars': 'attention,' ends with an empty entry"));
+  CHECK(contains(h.create_error(kOverlayId, {{"bars", "interest, interest"}}),
+                 "param 'bars': attribute 'interest' twice"));
+  CHECK(contains(h.create_error(kOverlayId, {{"bars", std::string(32, 'a')}}),
+                 "is longer than 31 bytes, so no attribute can match it"));
+  CHECK(contains(h.create_error(kOverlayId, {{"bars", "a, b, c, d, e, f, g, h, i"}}),
+                 "param 'bars': 9 attributes, at most 8"));
+  CHECK(contains(h.create_error(kOverlayId, {{"bar_range", "[1, 0]"}}),
+                 "param 'bar_range': [1, 0] must be two finite values lo < hi"));
+  CHECK(contains(h.create_error(kOverlayId, {{"bar_range", "[0.5, 0.5]"}}),
+                 "param 'bar_range': [0.5, 0.5] must be"));
+  CHECK(h.create_error(kOverlayId, {{"bars", " attention , interest "}}).empty());
 }
