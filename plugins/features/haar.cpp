@@ -35,6 +35,7 @@
 //     plugin: saccade.features.haar
 //     inputs: { image: reflectance.image, regions: foa.foci }
 //     params: { window: 24, margin: 0.5, model: models/bilas_objects.txt }
+#include "adaboost_used.hpp"
 #include "haar_features.hpp"
 
 #include <saccade/opencv.hpp>
@@ -45,66 +46,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
-#include <optional>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 namespace saccade::features {
 namespace {
-
-// Reads the `feature_count` and `used` lines of an AdaBoost model file (the format is described
-// in docs/nodes/classify.md; the classifier itself is in another library, so this reads only
-// what the feature node needs).
-std::vector<uint32_t> used_features(const std::string& path, size_t set_size) {
-  std::ifstream in(path);
-  if (!in) throw Error(SACCADE_ERROR_IO, "param 'model': cannot read '" + path + "'");
-  std::string line, key;
-  std::optional<uint64_t> count;
-  std::optional<std::vector<uint32_t>> used;
-  bool header = false;
-  for (int number = 1; std::getline(in, line); ++number) {
-    std::istringstream s(line);
-    if (!(s >> key) || key[0] == '#') continue;
-    const std::string where = "param 'model': '" + path + "' line " + std::to_string(number);
-    if (!header) {
-      int version = 0;
-      if (key != "saccade_adaboost" || !(s >> version) || version != 1)
-        throw Error(SACCADE_ERROR_BAD_INPUT,
-                    where + ": expected 'saccade_adaboost 1' (a saccade.classify.adaboost model)");
-      header = true;
-    } else if (key == "feature_count") {
-      uint64_t n = 0;
-      if (!(s >> n)) throw Error(SACCADE_ERROR_BAD_INPUT, where + ": expected feature_count N");
-      count = n;
-    } else if (key == "used") {
-      uint64_t n = 0;
-      if (!(s >> n)) throw Error(SACCADE_ERROR_BAD_INPUT, where + ": expected used N i1 ... iN");
-      std::vector<uint32_t> v;
-      for (uint64_t k = 0; k < n; ++k) {
-        int64_t i = -1;
-        if (!(s >> i) || i < 0 || uint64_t(i) >= set_size || (!v.empty() && uint32_t(i) <= v.back()))
-          throw Error(SACCADE_ERROR_BAD_INPUT,
-                      where + ": 'used' needs " + std::to_string(n) +
-                          " ascending feature indices below " + std::to_string(set_size));
-        v.push_back(uint32_t(i));
-      }
-      used = std::move(v);
-    }
-  }
-  if (!header) throw Error(SACCADE_ERROR_BAD_INPUT, "param 'model': '" + path + "' is empty");
-  if (!count || !used)
-    throw Error(SACCADE_ERROR_BAD_INPUT, "param 'model': '" + path +
-                                             "' lacks its 'feature_count' or 'used' line");
-  if (*count != set_size)
-    throw Error(SACCADE_ERROR_BAD_INPUT,
-                "param 'model': '" + path + "' was trained on " + std::to_string(*count) +
-                    " features, but this Haar set (window, position_step, size_step) has " +
-                    std::to_string(set_size));
-  return *used;
-}
 
 class Haar : public Node {
  public:
@@ -151,7 +98,8 @@ class Haar : public Node {
       selected_.resize(set_.size());
       for (size_t i = 0; i < set_.size(); ++i) selected_[i] = uint32_t(i);
     } else {
-      selected_ = used_features(model, set_.size());
+      selected_ = read_adaboost_used(model, set_.size(),
+                                     "this Haar set (window, position_step, size_step)");
     }
     if (names_) {
       for (uint32_t i : selected_) {
