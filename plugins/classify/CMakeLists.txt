@@ -11,7 +11,8 @@ set_property(GLOBAL APPEND PROPERTY SACCADE_FIRST_PARTY_PLUGINS saccade_classify
 
 if(BUILD_TESTING)
   add_executable(saccade_classify_tests ${CMAKE_SOURCE_DIR}/tests/doctest_main.cpp
-    adaboost_model_test.cpp adaboost_test.cpp haar_adaboost_test.cpp adaboost_model.cpp
+    adaboost_model_test.cpp adaboost_test.cpp adaboost_teach_test.cpp haar_adaboost_test.cpp
+    adaboost_model.cpp
     svm_test.cpp pca_test.cpp svm_model_file.cpp)
   target_link_libraries(saccade_classify_tests PRIVATE saccade_test_harness opencv_core
     opencv_imgproc)

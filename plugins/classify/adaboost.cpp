@@ -2,7 +2,8 @@
 // (adaboost_model.hpp): the boosted classifier of Frintrop et al., BILAS §6, applied to the
 // Haar features of focus regions, and of the gist place recognition paper §3.2–3.3 (50 rounds,
 // argmax of the strong classifiers, rejection features). Trainable: saccade.ext.train/1 and
-// saccade.ext.state/1 (`saccade train`); the model is a text file (docs/nodes/classify.md).
+// saccade.ext.state/1 (`saccade train`), or interactively through its `teach` input (the gist
+// paper §4, teach_session.hpp); the model is a text file (docs/nodes/classify.md).
 //
 // Ports:
 //   in  `features`   vector: one row, or rows × F with `objects` (row r = elements
@@ -10,6 +11,12 @@
 //                    number of its used features (the compact rows of saccade.features.haar
 //                    given the same model, in ascending feature order)
 //   in  `objects`    objects, optional: the rows' objects (its count is the row count)
+//   in  `teach`      text, optional: training commands, one a line ("this is the kitchen",
+//                    "label <name>", "stop", "retrain"; teach_session.hpp). While a label is
+//                    active every frame's rows are collected under it (full rows: every
+//                    feature); "retrain" fits a new model on all rows collected so far (classes
+//                    = the labels in the order of their first row, at least 2), saves it to
+//                    `save_to` if given, and classifies with it from this frame on
 //   out `label`      text: the class name of each row, rows separated by '\n'
 //   out `scores`     vector rows × K: per row the margin m_u ∈ [−1, 1] of each class's strong
 //                    classifier (Σ α(2h − 1) / Σ α), named by class
@@ -23,12 +30,16 @@
 //   model   path, default "" (untrained: process refuses until trained or loaded): model file
 //   rounds  int in [1, 10000], default 50 (the gist paper's): boosting rounds per class when
 //           trained
+//   save_to path, default "": where "retrain" on `teach` saves the model (folders created)
+// Untrained, process refuses, unless `teach` has delivered a packet or `save_to` is set: then
+// it outputs nothing until the first retrain.
 //
 //   classifier:
 //     plugin: saccade.classify.adaboost
 //     inputs: { features: haar.features, objects: foa.foci }
 //     params: { model: models/bilas_objects.txt }
 #include "adaboost_model.hpp"
+#include "teach_session.hpp"
 #include "training_set.hpp"
 
 #include <saccade/plugin.hpp>
@@ -36,6 +47,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <stdexcept>
 #include <string>
@@ -70,6 +82,10 @@ class AdaBoost : public Node {
         .input(Port::of("objects", SACCADE_TYPE_OBJECTS)
                    .optional()
                    .doc("The objects the rows describe (one row per object)."))
+        .input(Port::of("teach", SACCADE_TYPE_TEXT)
+                   .optional()
+                   .doc("Training commands: 'this is the <label>', 'label <name>', 'stop', "
+                        "'retrain'."))
         .output(Port::of("label", SACCADE_TYPE_TEXT)
                     .doc("Class name of each row, one line per row."))
         .output(Port::of("scores", SACCADE_TYPE_VECTOR)
@@ -82,21 +98,30 @@ class AdaBoost : public Node {
         .param(Param::Path("model", "").doc(
             "AdaBoost model file (saved by saccade train); empty = train the node first."))
         .param(Param::Int("rounds", 50).range(1, 10000).doc(
-            "Boosting rounds per class when trained (the gist paper: 50)."));
+            "Boosting rounds per class when trained (the gist paper: 50)."))
+        .param(Param::Path("save_to", "").doc(
+            "Model file written by each 'retrain' on input 'teach'; empty = not saved."));
   }
 
-  explicit AdaBoost(const Params& p) : rounds_(int(p.get_int("rounds"))) {
+  explicit AdaBoost(const Params& p)
+      : rounds_(int(p.get_int("rounds"))), save_to_(p.get_path("save_to")) {
     const std::string path = p.get_path("model");
     if (!path.empty()) set_model(read_model(path, "param 'model': "));
   }
 
-  void process(Context& ctx) {
-    if (model_.empty())
-      throw Error(SACCADE_ERROR_UNSUPPORTED,
-                  "no model: give param 'model' a model file, or train the node first");
+  saccade_status_t process(Context& ctx) {
     const saccade_vector_t& v = ctx.input("features").latest().vector();
     if (v.count > 0 && !v.data)
       throw Error(SACCADE_ERROR_BAD_INPUT, "input 'features': vector without data");
+    const int retrains = teach_.take(ctx.input("teach"), [this](const std::string& m) { info(m); });
+    if (teach_.collecting()) collect(ctx, v);
+    if (retrains > 0) retrain();
+    if (model_.empty()) {
+      if (teach_.seen() || !save_to_.empty()) return SACCADE_NO_OUTPUT;
+      throw Error(SACCADE_ERROR_UNSUPPORTED,
+                  "no model: give param 'model' a model file, or train the node first (saccade "
+                  "train, or 'retrain' on input 'teach')");
+    }
     Input objects_in = ctx.input("objects");
     const saccade_objects_t* objects = nullptr;
     uint32_t rows = 1;
@@ -166,6 +191,7 @@ class AdaBoost : public Node {
       }
       out->count = rows;
     }
+    return SACCADE_OK;
   }
 
   // saccade.ext.state/1
@@ -202,6 +228,45 @@ class AdaBoost : public Node {
   }
 
  private:
+  // Interactive training: this frame's rows under the active label (one row, or one per object).
+  void collect(Context& ctx, const saccade_vector_t& v) {
+    Input objects_in = ctx.input("objects");
+    const uint32_t rows = objects_in.present() ? objects_in.latest().objects().count : 1;
+    if (rows == 0) return;
+    if (v.count % rows != 0)
+      throw Error(SACCADE_ERROR_BAD_INPUT, "input 'features': " + std::to_string(v.count) +
+                                               " values do not split into " + std::to_string(rows) +
+                                               " rows (input 'objects')");
+    const uint32_t width = v.count / rows;
+    for (uint32_t r = 0; r < rows; ++r) teach_.add(v.data + size_t(r) * width, width);
+  }
+
+  // Interactive training: fits on every taught row; the old model stays when that cannot be done.
+  void retrain() {
+    if (teach_.classes().size() < 2) {
+      warn("teach: retrain needs rows of at least 2 labels, has " + teach_.summary() +
+           "; the model is unchanged");
+      return;
+    }
+    TrainOptions options;
+    options.rounds = rounds_;
+    AdaBoostModel fitted = AdaBoostModel::train(teach_.classes(), teach_.width(), teach_.samples(),
+                                                teach_.labels(), options);
+    info("teach: trained on " + teach_.summary() + "; training error " +
+         std::to_string(fitted.error_rate(teach_.samples(), teach_.labels())) + ", " +
+         std::to_string(fitted.used().size()) + " features used");
+    set_model(std::move(fitted));
+    if (save_to_.empty()) return;
+    std::error_code ec;
+    const std::filesystem::path parent = std::filesystem::path(save_to_).parent_path();
+    if (!parent.empty()) std::filesystem::create_directories(parent, ec);
+    if (ec)
+      throw Error(SACCADE_ERROR_IO, "param 'save_to': cannot create directory '" + parent.string() +
+                                        "': " + ec.message());
+    save(save_to_);
+    info("teach: saved the model to '" + save_to_ + "'");
+  }
+
   static AdaBoostModel read_model(const std::string& path, const std::string& prefix) {
     if (!std::ifstream(path))
       throw Error(SACCADE_ERROR_IO, prefix + "cannot read the model file '" + path + "'");
@@ -236,12 +301,14 @@ class AdaBoost : public Node {
   }
 
   int rounds_;
+  std::string save_to_;
   AdaBoostModel model_;
   std::vector<double> scores_, confidence_;
   std::vector<char> score_names_, confidence_names_;
   std::vector<uint32_t> winners_;
-  // Training session.
+  // Training session (saccade.ext.train/1) and interactive training (input 'teach').
   TrainingSet training_;
+  TeachSession teach_;
 };
 
 }  // namespace
