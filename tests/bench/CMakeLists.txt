@@ -84,3 +84,24 @@ add_custom_target(bench_frintrop_bilas
 add_test(NAME bench.frintrop_bilas.smoke
          COMMAND ${SACCADE_FRINTROP_BILAS_BENCH} --smoke)
 set_tests_properties(bench.frintrop_bilas.smoke PROPERTIES TIMEOUT 600)
+
+# System 4 (gist place recognition) micro-benchmark: saccade.features.gist and
+# saccade.classify.adaboost through the plugin ABI at 320x240 and 640x480, all 1196 features and
+# a 4-class, 50-round model's 200 (google-benchmark; `bench_gist` runs it).
+find_package(benchmark QUIET)
+if(benchmark_FOUND)
+  add_executable(saccade_bench_gist ${CMAKE_CURRENT_SOURCE_DIR}/gist_bench.cpp)
+  target_link_libraries(saccade_bench_gist PRIVATE saccade_core opencv_core opencv_imgproc
+                        benchmark::benchmark)
+  target_compile_definitions(saccade_bench_gist PRIVATE
+    SACCADE_FEATURES_PLUGIN="$<TARGET_FILE:saccade_features>"
+    SACCADE_CLASSIFY_PLUGIN="$<TARGET_FILE:saccade_classify>")
+  add_dependencies(saccade_bench_gist saccade_features saccade_classify)
+  add_custom_target(bench_gist
+    COMMAND saccade_bench_gist
+    DEPENDS saccade_bench_gist
+    USES_TERMINAL
+    COMMENT "System 4 (gist) features + classification per frame on one thread")
+else()
+  message(STATUS "google-benchmark not found: no saccade_bench_gist")
+endif()
