@@ -183,8 +183,9 @@ class MajorityVote : public Node {
     // The label winning the most windows; ties: the shortest window's winner among them.
     size_t voted = 0, voted_wins = 0;
     for (size_t w = 0; w < winners_.size(); ++w) {
+      const std::string& winner = *winners_[w];
       const size_t wins = size_t(std::count_if(winners_.begin(), winners_.end(),
-                                               [&](const std::string* l) { return *l == *winners_[w]; }));
+                                               [&](const std::string* l) { return *l == winner; }));
       if (wins > voted_wins) {
         voted = w;
         voted_wins = wins;
