@@ -13,6 +13,7 @@
 //                 unnamed: element 0. Rejected when value >= reject_threshold; NaN = no verdict
 //                 (the frame is not counted).
 //   in  state     vector (optional): saccade.drivers.pantilt's state, named pan, tilt, moving
+//                 (unnamed: its order, [pan, tilt, pan_speed, tilt_speed, moving])
 //   in  person    objects (optional): people; those labelled `person_label` with a position
 //   in  scan      image GRAY32F (optional): a laser range image (m, 0 = no reading), column c
 //                 at azimuth scan_left_deg + c·(scan_right_deg − scan_left_deg)/(columns − 1)
@@ -51,6 +52,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <limits>
 #include <optional>
@@ -411,17 +413,28 @@ class ActiveView : public Node {
     return value >= reject_threshold_;
   }
 
+  // Named pan, tilt, moving; unnamed: saccade.drivers.pantilt's order [pan, tilt, pan_speed,
+  // tilt_speed, moving].
   void read_state(const saccade_vector_t& v) {
-    const std::optional<float> pan = named_element(v, "pan");
+    std::optional<float> pan, tilt, moving;
+    if (v.names) {
+      pan = named_element(v, "pan");
+      tilt = named_element(v, "tilt");
+      moving = named_element(v, "moving");
+    } else if (v.count >= 2) {
+      pan = v.data[0];
+      tilt = v.data[1];
+      if (v.count >= 5) moving = v.data[4];
+    }
     if (!pan || !std::isfinite(*pan))
       throw Error(SACCADE_ERROR_BAD_INPUT,
-                  "input 'state': expected a named vector with a finite 'pan' (deg), as "
-                  "saccade.drivers.pantilt's state; its elements: " +
-                      (v.names ? names_list(v) : std::string("unnamed")));
+                  "input 'state': expected a finite 'pan' (deg): a vector named pan, tilt, "
+                  "moving or [pan, tilt, pan_speed, tilt_speed, moving] as "
+                  "saccade.drivers.pantilt's state; got " +
+                      (v.names ? "the elements " + names_list(v)
+                               : std::to_string(v.count) + " unnamed elements"));
     pan_ = *pan;
-    const std::optional<float> tilt = named_element(v, "tilt");
     if (tilt && std::isfinite(*tilt)) tilt_ = *tilt;
-    const std::optional<float> moving = named_element(v, "moving");
     moving_ = moving && *moving >= 0.5f;
   }
 

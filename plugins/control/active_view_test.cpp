@@ -199,6 +199,17 @@ TEST_CASE("active_view: move_timeout_s judges from where the camera stopped") {
   CHECK(warned);
 }
 
+TEST_CASE("active_view: an unnamed state is read in the pan-tilt's order") {
+  Harness h;
+  auto node = h.make(kId, {{"settle_frames", "1"}});
+  Frames f{h, *node};
+  // [pan, tilt, pan_speed, tilt_speed, moving]
+  CHECK(!f(1, h.vector({5, 2, 60, 0, 1})).command);  // moving: not judged
+  Step s = f(1, h.vector({5, 2, 0, 0, 0}));
+  CHECK(*s.command == std::make_pair(35.0f, 2.0f));  // from pan 5, the tilt kept
+  CHECK(f(1, h.vector({35, 2})).state == kMoving);  // no 'moving' element: still; judged
+}
+
 TEST_CASE("active_view: avoid_person pans away from the person's side") {
   Harness h;
   auto node = h.make(kId, {{"settle_frames", "1"}, {"strategy", "avoid_person"}});
@@ -303,7 +314,9 @@ TEST_CASE("active_view: bad params and inputs are refused with a message") {
                  "'rejected_element'); its elements: rejected, confidence"));
   CHECK(contains(error_of({h.vector({})}), "input 'rejected': empty vector"));
   CHECK(contains(error_of({h.vector({1}), named_vector(h, {{"tilt", 0}})}),
-                 "input 'state': expected a named vector with a finite 'pan'"));
+                 "input 'state': expected a finite 'pan' (deg)"));
+  CHECK(contains(error_of({h.vector({1}), named_vector(h, {{"tilt", 0}})}), "got the elements tilt"));
+  CHECK(contains(error_of({h.vector({1}), h.vector({4})}), "got 1 unnamed elements"));
   CHECK(contains(error_of({h.vector({1}), {}, {}, h.map(cv::Mat::ones(2, 1, CV_32F))}),
                  "input 'scan': a range image needs at least 2 columns"));
   // An unnamed verdict is element 0, compared with reject_threshold.
