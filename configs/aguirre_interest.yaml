@@ -21,11 +21,11 @@
 # docs/systems.md §2 gives the commands and the held-out figures).
 #
 # Outputs (relative paths: `--out DIR` puts them in DIR):
-#   aguirre_interest.avi          the left image with each tracked person's head region (box)
-#                                 and refined head ellipse labelled with the head-pose class and
-#                                 its SVM vote share ("A 1.00"); saccade.io.overlay writes labels
-#                                 and scores only, so ids, attention and interest are in the
-#                                 JSON lines
+#   aguirre_interest.avi          the left image with each tracked person's head region (box,
+#                                 orange) and refined head ellipse (green) labelled with the
+#                                 track id, the head-pose class and its SVM vote share
+#                                 ("#2 A 1.00"), and beside it bars of the attention HP(t) and
+#                                 the interest, 0-1
 #   aguirre_interest.jsonl        per frame with tracked people one "objects" record: each
 #                                 person's id, position (x forward, y left on the floor from
 #                                 the robot's centre, m; z = head top), head box, label = the
@@ -153,17 +153,19 @@ nodes:
               Attention=attention", outputs: "Interest=interest" }
 
   # Outputs.
+  # The tracker's head region as a box, without text: the ellipse's text below says who it is.
   view_tracks:
     plugin: saccade.io.overlay
     inputs: { image: camera.left, objects: { from: tracker.tracks, sync: exact } }
-    # labels off: the ellipse's label below would overlap "person" (the overlay writes a track's
-    # label, never its id, when it has one)
     params: { shape: box, color: [0, 200, 255], thickness: 1, labels: false, scores: false }
+  # The refined head ellipse with "#id class share" above it and the attention and interest
+  # bars beside it (both 0-1); small font and bars for 320x240.
   view:
     plugin: saccade.io.overlay
-    inputs: { image: view_tracks.rendered, objects: { from: attention.smoothed, sync: exact } }
-    params: { shape: ellipse, color: [0, 255, 0], thickness: 1, labels: true, scores: true,
-              font_scale: 0.35 }
+    inputs: { image: view_tracks.rendered, objects: { from: interest.rated, sync: exact } }
+    params: { shape: ellipse, color: [0, 255, 0], thickness: 1, ids: true, labels: true,
+              scores: true, font_scale: 0.35, bars: "attention, interest", bar_range: [0, 1],
+              bar_length: 30, bar_height: 3 }
   video:
     plugin: saccade.io.video_writer
     inputs: { image: view.rendered }
