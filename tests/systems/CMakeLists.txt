@@ -123,3 +123,22 @@ if(TARGET saccade AND TARGET saccade_drivers AND TARGET saccade_stereo AND TARGE
                    ${CMAKE_CURRENT_BINARY_DIR}/aguirre_interest_run)
   set_tests_properties(systems.aguirre_interest_run PROPERTIES TIMEOUT 300 LABELS systems)
 endif()
+
+# System 2, §2: detection and tracking of configs/aguirre_interest.yaml against the simulator's
+# truth, on 1.5-5.5 s of configs/scenes/eval/aguirre/crossing.yaml (--quick; the full runs, both
+# scenes, are the commands in docs/systems.md). Detection: precision and recall of the plan
+# view's candidates and of the face-confirmed ones (floors in the script's header). Tracking:
+# CLEAR-MOT with scipy's assignment, MOTA > 0 on the crossing and no id switch while everyone
+# stands apart (5-8 s).
+if(TARGET saccade AND TARGET saccade_drivers AND TARGET saccade_stereo AND TARGET saccade_people
+   AND TARGET saccade_detect AND TARGET saccade_track AND TARGET saccade_classify
+   AND TARGET saccade_filter AND TARGET saccade_fuzzy AND TARGET saccade_io)
+  add_test(NAME systems.aguirre_detection
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/aguirre_detection_eval.py
+                   $<TARGET_FILE:saccade> ${CMAKE_CURRENT_BINARY_DIR}/aguirre_detection --quick)
+  set_tests_properties(systems.aguirre_detection PROPERTIES TIMEOUT 300 LABELS systems)
+  add_test(NAME systems.aguirre_tracking
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/aguirre_tracking_eval.py
+                   $<TARGET_FILE:saccade> ${CMAKE_CURRENT_BINARY_DIR}/aguirre_tracking --quick)
+  set_tests_properties(systems.aguirre_tracking PROPERTIES TIMEOUT 300 LABELS systems)
+endif()

@@ -1,0 +1,159 @@
+#!/usr/bin/python3
+"""System 2 (Aguirre et al. §2): CLEAR-MOT figures (Bernardin and Stiefelhagen 2008) of the
+people tracker of configs/aguirre_interest.yaml (saccade.track.people) on the simulated
+crossing scene (configs/scenes/eval/aguirre/crossing.yaml: amy and bo cross in front of the
+robot, amy hiding bo, twice; cai stands behind them), against the simulator's truth.
+
+The run is that of aguirre_detection_eval.py (same config copy, the tracker's tracks logged by
+a jsonl_writer). Each frame:
+- the people to track are the truth people in view: visibility >= 0.5 and 1-5 m from the
+  camera (a person hidden by more than half is not counted as missed; one the tracker still
+  follows through the occlusion is not a false positive either);
+- tracks (their filtered floor position in the world, by the scene's robot pose) and truth
+  people are matched within 0.5 m on the floor (the detection evaluation's gate): a pair
+  matched in the previous frame is kept while it stays within the gate, the others are
+  assigned by scipy.optimize.linear_sum_assignment on the floor distance (independent of the
+  tracker's own Hungarian solver, plugins/track/hungarian.cpp);
+- a match to a person not to be tracked (visibility < 0.5) is neither a hit nor a false
+  positive; an unmatched track is a false positive, an unmatched person to track a miss; an id
+  switch is a person matched to another track id than the one it was last matched to.
+MOTA = 1 - (misses + false positives + id switches) / people to track, summed over the frames;
+MOTP = mean floor distance of the hits.
+
+--quick (ctest systems.aguirre_tracking): 1.5-5.5 s (the first crossing) and 5-8 s (everyone
+standing apart), fails when MOTA <= 0 on the crossing window (a tracker that outputs nothing
+scores 0) or when any id switches on the standing window or when a person there is tracked with
+two ids; --full: the whole scene, figures written to REPORT.
+
+usage: aguirre_tracking_eval.py SACCADE WORKDIR (--quick | --full) [REPORT]
+"""
+import math
+import os
+import sys
+
+import numpy as np
+from scipy.optimize import linear_sum_assignment
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import aguirre_detection_eval as detection  # noqa: E402
+
+TRACK_VISIBILITY = 0.5
+
+
+def to_track(person):
+    return (person["visibility"] >= TRACK_VISIBILITY
+            and detection.RANGE_M[0] <= person["distance"] <= detection.RANGE_M[1])
+
+
+def clear_mot(pose, frames, gate=detection.MATCH_M):
+    counts = {"people": 0, "hits": 0, "misses": 0, "false_positives": 0, "id_switches": 0,
+              "frames": len(frames)}
+    distances = []
+    previous = {}     # person id -> track id matched in the previous frame
+    last = {}         # person id -> track id it was last matched to
+    ids_of = {}       # person id -> track ids it was matched to, in order
+    switches = []
+    for t, people, _, tracks in frames:
+        positions = [detection.to_world(pose, o["position"]) for o in tracks]
+        distance = np.array([[math.hypot(p["position_world"][0] - x, p["position_world"][1] - y)
+                              for p in people] for x, y in positions]).reshape(len(tracks),
+                                                                                len(people))
+        pairs = {}
+        for j, p in enumerate(people):
+            kept = previous.get(p["id"])
+            for i, o in enumerate(tracks):
+                if o["id"] == kept and distance[i, j] <= gate:
+                    pairs[i] = j
+        free_tracks = [i for i in range(len(tracks)) if i not in pairs]
+        free_people = [j for j in range(len(people)) if j not in pairs.values()]
+        if free_tracks and free_people:
+            sub = distance[np.ix_(free_tracks, free_people)]
+            for a, b in zip(*linear_sum_assignment(sub)):
+                if sub[a, b] <= gate:
+                    pairs[free_tracks[a]] = free_people[b]
+        matched_people = set(pairs.values())
+        previous = {}
+        for i, j in pairs.items():
+            person, track = people[j]["id"], tracks[i]["id"]
+            previous[person] = track
+            if not to_track(people[j]):
+                continue
+            counts["hits"] += 1
+            distances.append(distance[i, j])
+            if person in last and last[person] != track:
+                counts["id_switches"] += 1
+                switches.append((t, person, last[person], track))
+            last[person] = track
+            if not ids_of.setdefault(person, []) or ids_of[person][-1] != track:
+                ids_of[person].append(track)
+        counts["false_positives"] += len(tracks) - len(pairs)
+        for j, p in enumerate(people):
+            if to_track(p):
+                counts["people"] += 1
+                if j not in matched_people:
+                    counts["misses"] += 1
+    errors = counts["misses"] + counts["false_positives"] + counts["id_switches"]
+    counts["mota"] = 1.0 - errors / counts["people"] if counts["people"] else float("nan")
+    counts["motp"] = float(np.mean(distances)) if distances else float("nan")
+    return counts, ids_of, switches
+
+
+def summary(name, counts, ids_of, switches, t0):
+    lines = [f"### {name}: {counts['frames']} frames", "",
+             "| people to track | hits | misses | false positives | id switches | MOTA | MOTP |",
+             "| --- | --- | --- | --- | --- | --- | --- |",
+             f"| {counts['people']} | {counts['hits']} | {counts['misses']} | "
+             f"{counts['false_positives']} | {counts['id_switches']} | {counts['mota']:.3f} | "
+             f"{counts['motp']:.2f} m |", ""]
+    lines.append("Track ids per person, in order: " + "; ".join(
+        f"{p} {ids}" for p, ids in sorted(ids_of.items())))
+    for t, person, old, new in switches:
+        lines.append(f"- id switch at {(t - t0) / 1e9:.2f} s: {person} {old} -> {new}")
+    return "\n".join(lines) + "\n"
+
+
+def main():
+    args = [a for a in sys.argv[1:] if not a.startswith("--")]
+    flags = [a for a in sys.argv[1:] if a.startswith("--")]
+    if len(args) not in (2, 3) or flags not in (["--quick"], ["--full"]):
+        sys.exit(__doc__)
+    saccade, work = args[0], os.path.abspath(args[1])
+    report = args[2] if len(args) == 3 else None
+    scene = detection.CROSSING
+    pose = detection.robot_pose(scene)
+    if flags == ["--quick"]:
+        runs = [("crossing 1.5-5.5 s", 1.5, 5.5), ("standing 5-8 s", 5.0, 8.0)]
+    else:
+        runs = [("crossing", None, None)]
+    text = ["## Tracking (aguirre_tracking_eval.py " + flags[0] + ")", ""]
+    failures = []
+    for name, start, end in runs:
+        frames = detection.run_pipeline(saccade, scene,
+                                        os.path.join(work, name.split()[0]), start, end)
+        counts, ids_of, switches = clear_mot(pose, frames)
+        # times from the scene's start: the first frame is at START
+        t0 = frames[0][0] - round((start or 0.0) * 1e9)
+        block = summary(name, counts, ids_of, switches, t0)
+        print(block)
+        text.append(block)
+        if flags == ["--quick"]:
+            if name.startswith("crossing"):
+                checks = [(counts["mota"] > 0, f"MOTA > 0 on the crossing (got {counts['mota']:.3f})")]
+            else:
+                checks = [(counts["id_switches"] == 0, "no id switch while everyone stands apart"),
+                          (all(len(v) == 1 for v in ids_of.values()),
+                           "each standing person tracked with one id"),
+                          (counts["hits"] > 0, "someone tracked while standing")]
+            for ok, message in checks:
+                print(("ok    " if ok else "FAIL  ") + message)
+                if not ok:
+                    failures.append(message)
+    if report:
+        with open(report, "w") as f:
+            f.write("\n".join(text))
+    if failures:
+        sys.exit(f"{len(failures)} check(s) failed")
+
+
+if __name__ == "__main__":
+    main()
