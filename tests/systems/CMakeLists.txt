@@ -142,3 +142,18 @@ if(TARGET saccade AND TARGET saccade_drivers AND TARGET saccade_stereo AND TARGE
                    $<TARGET_FILE:saccade> ${CMAKE_CURRENT_BINARY_DIR}/aguirre_tracking --quick)
   set_tests_properties(systems.aguirre_tracking PROPERTIES TIMEOUT 300 LABELS systems)
 endif()
+
+# System 2, the behaviour of the paper's Fig. 4: configs/aguirre_interest.yaml on the scripted
+# scene configs/scenes/eval/aguirre/fig4.yaml (one person at 1.5, 2.5 and 4 m, each with head
+# poses away, slightly turned and frontal); per-segment medians of the interest: highest near and
+# frontal, lowest far and away, not rising with distance for a fixed pose, frontal above away.
+if(TARGET saccade AND TARGET saccade_drivers AND TARGET saccade_stereo AND TARGET saccade_people
+   AND TARGET saccade_detect AND TARGET saccade_track AND TARGET saccade_classify
+   AND TARGET saccade_filter AND TARGET saccade_fuzzy AND TARGET saccade_io)
+  add_test(NAME systems.aguirre_fig4
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/aguirre_fig4_test.py
+                   $<TARGET_FILE:saccade> ${CMAKE_SOURCE_DIR}/configs/aguirre_interest.yaml
+                   ${CMAKE_SOURCE_DIR}/configs/scenes/eval/aguirre/fig4.yaml
+                   ${CMAKE_CURRENT_BINARY_DIR}/aguirre_fig4)
+  set_tests_properties(systems.aguirre_fig4 PROPERTIES TIMEOUT 600 LABELS systems)
+endif()
