@@ -85,6 +85,24 @@ add_test(NAME bench.frintrop_bilas.smoke
          COMMAND ${SACCADE_FRINTROP_BILAS_BENCH} --smoke)
 set_tests_properties(bench.frintrop_bilas.smoke PROPERTIES TIMEOUT 600)
 
+# System 2 (Aguirre et al.) benchmark: saccade.bench.stereo_replay (bench_nodes.cpp) holds a
+# recorded stereo pair and its disparity in memory; aguirre_bench.py records the scenes with 1,
+# 3 and 5 people once, checks they are tracked, and runs `saccade bench` on
+# configs/aguirre_interest.yaml with the camera replaced by the replay source, with SGBM at
+# 320x240 and without stereo matching (the disparity replayed).
+set(SACCADE_AGUIRRE_BENCH
+    /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/aguirre_bench.py
+    --saccade $<TARGET_FILE:saccade> --bench-plugins ${SACCADE_BENCH_PLUGIN_DIR}
+    --config ${CMAKE_SOURCE_DIR}/configs/aguirre_interest.yaml
+    --scenes ${CMAKE_SOURCE_DIR}/configs/scenes/eval/aguirre)
+add_custom_target(bench_aguirre
+  COMMAND ${SACCADE_AGUIRRE_BENCH}
+  DEPENDS saccade saccade_bench_nodes
+  USES_TERMINAL
+  COMMENT "System 2 (Aguirre et al.) with 1, 3, 5 people on one thread, with and without SGBM")
+add_test(NAME bench.aguirre.smoke COMMAND ${SACCADE_AGUIRRE_BENCH} --smoke)
+set_tests_properties(bench.aguirre.smoke PROPERTIES TIMEOUT 600)
+
 # System 4 (gist place recognition) micro-benchmark: saccade.features.gist and
 # saccade.classify.adaboost through the plugin ABI at 320x240 and 640x480, all 1196 features and
 # a 4-class, 50-round model's 200 (google-benchmark; `bench_gist` runs it).
