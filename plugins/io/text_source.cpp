@@ -31,10 +31,10 @@
 // Source mode (clock unconnected): a file gives one packet per distinct time (lines of one time
 // joined), stamped with it, then SACCADE_END_OF_STREAM; stdin and a socket give one packet per
 // line as it arrives (non-blocking; SACCADE_TRY_AGAIN while nothing came), stamped with the
-// line's time or else the wall-clock time since start(); stdin ends at end of file, a socket
-// never (any number of clients may connect, one after the other or at once, e.g.
-// `echo "this is the kitchen" | nc -U /tmp/speech.sock`). Use them in live mode; in replay a
-// clock is the deterministic choice.
+// line's time or else the wall-clock time since start(), but never earlier than the previous
+// packet; stdin ends at end of file, a socket never (any number of clients may connect, one
+// after the other or at once, e.g. `echo "this is the kitchen" | nc -U /tmp/speech.sock`). Use
+// them in live mode; in replay a clock is the deterministic choice.
 //
 //   speech:
 //     plugin: saccade.io.text_source
@@ -345,7 +345,9 @@ class TextSource : public Node {
       if (source_ == "stdin" && streams_.empty()) return SACCADE_END_OF_STREAM;
       return SACCADE_TRY_AGAIN;
     }
-    const int64_t t = lines_[next_].due_ns == kDueNow ? elapsed_ns() : lines_[next_].due_ns;
+    int64_t t = lines_[next_].due_ns == kDueNow ? elapsed_ns() : lines_[next_].due_ns;
+    t = std::max(t, last_live_stamp_);  // a source's timestamps never go back
+    last_live_stamp_ = t;
     ++next_;
     return emit(ctx, next_ - 1, next_, t);
   }
@@ -380,6 +382,7 @@ class TextSource : public Node {
   int listener_ = -1;
   uint64_t clients_ = 0;
   std::optional<int64_t> live_previous_;
+  int64_t last_live_stamp_ = 0;
   std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
 };
 
