@@ -108,7 +108,9 @@ set_tests_properties(bench.aguirre.smoke PROPERTIES TIMEOUT 600)
 # a 4-class, 50-round model's 200 (google-benchmark; `bench_gist` runs it).
 find_package(benchmark QUIET)
 if(benchmark_FOUND)
-  add_executable(saccade_bench_gist ${CMAKE_CURRENT_SOURCE_DIR}/gist_bench.cpp)
+  add_executable(saccade_bench_gist ${CMAKE_CURRENT_SOURCE_DIR}/gist_bench.cpp
+                 ${CMAKE_SOURCE_DIR}/plugins/features/gist_features.cpp)
+  target_include_directories(saccade_bench_gist PRIVATE ${CMAKE_SOURCE_DIR}/plugins/features)
   target_link_libraries(saccade_bench_gist PRIVATE saccade_core opencv_core opencv_imgproc
                         benchmark::benchmark)
   target_compile_definitions(saccade_bench_gist PRIVATE
@@ -120,6 +122,9 @@ if(benchmark_FOUND)
     DEPENDS saccade_bench_gist
     USES_TERMINAL
     COMMENT "System 4 (gist) features + classification per frame on one thread")
+  # Runs every benchmark once, briefly: checks only that it runs (no timing).
+  add_test(NAME bench.gist.smoke COMMAND saccade_bench_gist --benchmark_repetitions=1
+                                         --benchmark_min_time=0.01)
 else()
   message(STATUS "google-benchmark not found: no saccade_bench_gist")
 endif()

@@ -9,7 +9,9 @@
 // trained model's with the same used features (the stumps' work does not depend on their
 // values), and it reads the most features such a model can (no feature shared by two classes).
 // A benchmark, not a test: it never fails because the machine is slow. Medians over the
-// repetitions: run with --benchmark_repetitions=N (default here 9).
+// repetitions (9 unless --benchmark_repetitions=N says otherwise).
+#include "gist_features.hpp"
+
 #include <saccade/host/library.hpp>
 #include <saccade/host/params.hpp>
 #include <saccade/host/runtime.hpp>
@@ -90,6 +92,12 @@ struct Setup {
     Node selected(registry, packets, "saccade.features.gist", {{"model", model}}, 1);
     v = selected.run(frames[320]).vector();
     used_features.assign(v->data, v->data + v->count);
+    // How much of the full filtering the model's selection needs (the node's own plan).
+    std::vector<uint32_t> used(order_.begin(), order_.end());
+    std::sort(used.begin(), used.end());
+    const saccade::features::GistExtractor plan(cv::Size(160, 120), used);
+    benchmark::AddCustomContext("model_channels", std::to_string(plan.channels_needed()) + " of 13");
+    benchmark::AddCustomContext("model_work_fraction", std::to_string(plan.work_fraction()));
   }
 
   // A room-like BGR frame: blurred noise, a window, shelves, a slanted edge.
@@ -109,8 +117,11 @@ struct Setup {
     return p;
   }
 
-  std::string write_model() const {
-    std::vector<int> order(kFeatures);
+  std::vector<int> order_;  // the stumps' features, class after class
+
+  std::string write_model() {
+    std::vector<int>& order = order_;
+    order.resize(kFeatures);
     std::iota(order.begin(), order.end(), 0);
     std::shuffle(order.begin(), order.end(), std::mt19937(8));
     order.resize(size_t(kClasses) * kRounds);
@@ -190,18 +201,33 @@ void BM_gist_adaboost(benchmark::State& state) {
 void frame_args(benchmark::internal::Benchmark* b) {
   for (int selected : {1, 0})
     for (int width : {320, 640}) b->Args({width, selected});
-  b->Unit(benchmark::kMicrosecond)->Repetitions(9)->ReportAggregatesOnly(true);
+  b->Unit(benchmark::kMicrosecond);
 }
 
 BENCHMARK(BM_gist)->Apply(frame_args);
 BENCHMARK(BM_adaboost)
     ->Args({320, 1})
     ->Args({320, 0})
-    ->Unit(benchmark::kMicrosecond)
-    ->Repetitions(9)
-    ->ReportAggregatesOnly(true);
+    ->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_gist_adaboost)->Apply(frame_args);
 
 }  // namespace
 
-BENCHMARK_MAIN();
+// Setup first: its model's plan goes into the context printed before the figures. Defaults of
+// 9 repetitions reported as aggregates (median) come before the command line's flags, which
+// override them.
+int main(int argc, char** argv) {
+  setup();
+  std::vector<char*> args = {argv[0]};
+  std::string repetitions = "--benchmark_repetitions=9",
+              aggregates = "--benchmark_report_aggregates_only=true";
+  args.push_back(repetitions.data());
+  args.push_back(aggregates.data());
+  args.insert(args.end(), argv + 1, argv + argc);
+  int count = int(args.size());
+  benchmark::Initialize(&count, args.data());
+  if (benchmark::ReportUnrecognizedArguments(count, args.data())) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
