@@ -14,3 +14,5 @@ if(BUILD_TESTING)
     SACCADE_TEST_PLUGIN="$<TARGET_FILE:saccade_attention>")
   add_test(NAME attention COMMAND saccade_attention_tests)
 endif()
+
+saccade_unity_build(saccade_attention saccade_attention_tests)

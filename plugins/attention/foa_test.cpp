@@ -10,7 +10,7 @@
 using namespace saccade::test;
 
 namespace {
-const char* kId = "saccade.attention.foa";
+const char* kFoaId = "saccade.attention.foa";
 
 // Gaussian bumps exp(-d² / (2σ²)), σ = 3, of the given heights centred on pixels.
 cv::Mat gaussians(cv::Size size, std::initializer_list<std::pair<cv::Point, float>> bumps) {
@@ -45,7 +45,7 @@ TEST_CASE("foa: three Gaussians are attended in the order of their heights") {
   // Heights 0.6, 1, 0.8 at x = 15, 40, 65 (25 px = 8σ apart).
   const cv::Mat map = gaussians({80, 31}, {{{15, 15}, 0.6f}, {{40, 15}, 1.0f},
                                            {{65, 15}, 0.8f}});
-  auto node = h.make(kId, {{"max_foci", "3"}});
+  auto node = h.make(kFoaId, {{"max_foci", "3"}});
   auto out = h.run(*node, {h.map(map)});
   const auto foci = objects_of(out[0]);
   REQUIRE(foci.size() == 3);
@@ -82,7 +82,7 @@ TEST_CASE("foa: inhibiting only the region lets the next focus land on the first
                                            {{65, 15}, 0.8f}});
   // inhibition 1 → IOR clears the region (≥ 0.75) only, as the paper says. The first bump's
   // largest remaining value is at d² = 8, exp(-8/18) = 0.641 > 0.6: it is the third focus.
-  auto paper = h.make(kId, {{"max_foci", "3"}, {"inhibition", "1"}});
+  auto paper = h.make(kFoaId, {{"max_foci", "3"}, {"inhibition", "1"}});
   auto foci = objects_of(h.run(*paper, {h.map(map)})[0]);
   REQUIRE(foci.size() == 3);
   CHECK(peak_of(foci[1]) == cv::Point2f(65.5f, 15.5f));
@@ -91,9 +91,9 @@ TEST_CASE("foa: inhibiting only the region lets the next focus land on the first
 
   // Default inhibition 0.5: after the three bumps, the largest value left is the first bump's
   // flank just below 0.5 (d² = 13: 0.486). stop_fraction 0.5 stops before it.
-  auto stopping = h.make(kId, {{"stop_fraction", "0.5"}});
+  auto stopping = h.make(kFoaId, {{"stop_fraction", "0.5"}});
   CHECK(objects_of(h.run(*stopping, {h.map(map)})[0]).size() == 3);
-  auto going_on = h.make(kId, {{"stop_fraction", "0.45"}});
+  auto going_on = h.make(kFoaId, {{"stop_fraction", "0.45"}});
   foci = objects_of(h.run(*going_on, {h.map(map)})[0]);
   REQUIRE(foci.size() == 4);
   CHECK(foci[3].score == doctest::Approx(std::exp(-13 / 18.0)).epsilon(1e-6));
@@ -105,7 +105,7 @@ TEST_CASE("foa: region and ellipse of a plateau; scaling to an image") {
   cv::Mat map(15, 30, CV_32F, cv::Scalar(0.2));
   map(cv::Rect(10, 4, 7, 5)) = 0.8f;
   map.at<float>(6, 13) = 1.0f;
-  auto node = h.make(kId, {{"max_foci", "1"}});
+  auto node = h.make(kFoaId, {{"max_foci", "1"}});
   auto foci = objects_of(h.run(*node, {h.map(map)})[0]);
   REQUIRE(foci.size() == 1);
   const saccade_object_t& f = foci[0];
@@ -127,7 +127,7 @@ TEST_CASE("foa: region and ellipse of a plateau; scaling to an image") {
   CHECK(peak_of(foci[0]) == cv::Point2f(27.0f, 19.5f));
   CHECK(attribute(foci[0], "area") == 35);  // map pixels
   // The same by params.
-  auto sized = h.make(kId, {{"max_foci", "1"}, {"width", "60"}, {"height", "45"}});
+  auto sized = h.make(kFoaId, {{"max_foci", "1"}, {"width", "60"}, {"height", "45"}});
   foci = objects_of(h.run(*sized, {h.map(map)})[0]);
   CHECK(std::vector<float>(foci[0].box, foci[0].box + 4) == std::vector<float>{20, 12, 14, 15});
 
@@ -148,12 +148,12 @@ TEST_CASE("foa: connectivity; NaN, negative and empty maps") {
   m.at<float>(0, 0) = 0.9f;  // diagonal neighbour
   m.at<float>(0, 2) = std::numeric_limits<float>::quiet_NaN();
   m.at<float>(2, 2) = -5.0f;
-  auto eight = h.make(kId, {{"max_foci", "1"}});
+  auto eight = h.make(kFoaId, {{"max_foci", "1"}});
   CHECK(attribute(objects_of(h.run(*eight, {h.map(m)})[0])[0], "area") == 2);
-  auto four = h.make(kId, {{"max_foci", "1"}, {"connectivity", "4"}});
+  auto four = h.make(kFoaId, {{"max_foci", "1"}, {"connectivity", "4"}});
   CHECK(attribute(objects_of(h.run(*four, {h.map(m)})[0])[0], "area") == 1);
 
-  auto node = h.make(kId);
+  auto node = h.make(kFoaId);
   cv::Mat nothing(4, 5, CV_32F, cv::Scalar(-1));
   nothing.at<float>(2, 2) = std::numeric_limits<float>::infinity();
   auto out = h.run(*node, {h.map(nothing)});
@@ -181,7 +181,7 @@ TEST_CASE("foa: the first region matches cv::floodFill on a smooth random map") 
                                    cv::Scalar(1e9),
                                    8 | cv::FLOODFILL_FIXED_RANGE | cv::FLOODFILL_MASK_ONLY |
                                        (1 << 8));
-    auto node = h.make(kId, {{"max_foci", "1"}, {"similarity", "0.05"}});
+    auto node = h.make(kFoaId, {{"max_foci", "1"}, {"similarity", "0.05"}});
     auto out = h.run(*node, {h.map(map)});
     const auto foci = objects_of(out[0]);
     REQUIRE(foci.size() == 1);
@@ -195,10 +195,10 @@ TEST_CASE("foa: the first region matches cv::floodFill on a smooth random map") 
 
 TEST_CASE("foa: configuration mistakes are named") {
   Harness h;
-  CHECK(contains(h.create_error(kId, {{"width", "640"}}), "give both or neither"));
-  CHECK(contains(h.create_error(kId, {{"connectivity", "6"}}), "param 'connectivity' = 6"));
-  CHECK(contains(h.create_error(kId, {{"label", std::string(40, 'x')}}), "param 'label'"));
-  CHECK(h.create_error(kId, {{"connectivity", "4"}}).empty());
+  CHECK(contains(h.create_error(kFoaId, {{"width", "640"}}), "give both or neither"));
+  CHECK(contains(h.create_error(kFoaId, {{"connectivity", "6"}}), "param 'connectivity' = 6"));
+  CHECK(contains(h.create_error(kFoaId, {{"label", std::string(40, 'x')}}), "param 'label'"));
+  CHECK(h.create_error(kFoaId, {{"connectivity", "4"}}).empty());
 }
 
 TEST_CASE("foa: a 361×211 map, 5 foci per call, the same result every call (cost printed)") {
@@ -206,7 +206,7 @@ TEST_CASE("foa: a 361×211 map, 5 foci per call, the same result every call (cos
   cv::Mat map = random_mat(211, 361, CV_32F, 7);
   cv::GaussianBlur(map, map, cv::Size(0, 0), 4.0);
   cv::normalize(map, map, 0.0, 1.0, cv::NORM_MINMAX);  // many bumps of every height
-  auto node = h.make(kId);
+  auto node = h.make(kFoaId);
   const auto packet = h.map(map);
   const auto reference = objects_of(h.run(*node, {packet})[0]);
   REQUIRE(reference.size() == 5);

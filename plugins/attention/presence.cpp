@@ -30,7 +30,7 @@
 namespace saccade::attention {
 namespace {
 
-constexpr uint32_t kMinCapacity = 64;
+constexpr uint32_t kPresenceMinCapacity = 64;
 
 bool detected(const Input& in) {
   if (!in.present()) return false;
@@ -90,7 +90,7 @@ class Presence : public Node {
                       std::to_string(boxes.item_size) + ")");
     // A capacity that only grows (from 64) keeps the packet pool from reallocating every time
     // the number of boxes changes.
-    capacity_ = std::max({capacity_, count, kMinCapacity});
+    capacity_ = std::max({capacity_, count, kPresenceMinCapacity});
     Output<saccade_objects_t> out = ctx.alloc_objects("objects", capacity_);
     const auto* src = reinterpret_cast<const uint8_t*>(boxes.items);
     auto* dst = reinterpret_cast<uint8_t*>(out->items);

@@ -5,9 +5,9 @@
 using namespace saccade::test;
 
 namespace {
-const char* kId = "saccade.attention.presence";
+const char* kPresenceId = "saccade.attention.presence";
 
-const saccade_object_t& item(const PacketRef& p, uint32_t k) {
+const saccade_object_t& presence_item(const PacketRef& p, uint32_t k) {
   REQUIRE(p.objects());
   REQUIRE(k < p.objects()->count);
   return *reinterpret_cast<const saccade_object_t*>(
@@ -17,7 +17,7 @@ const saccade_object_t& item(const PacketRef& p, uint32_t k) {
 
 TEST_CASE("presence: present = fine motion OR sound, for every combination") {
   Harness h;
-  auto node = h.make(kId);
+  auto node = h.make(kPresenceId);
   // -1: input absent this call.
   const int cases[][3] = {  // motion, sound, expected
       {-1, -1, 0}, {0, -1, 0}, {1, -1, 1}, {-1, 0, 0}, {-1, 1, 1},
@@ -35,16 +35,16 @@ TEST_CASE("presence: present = fine motion OR sound, for every combination") {
     CHECK(names_of(out[1]) == std::vector<std::string>{"present", "motion", "sound"});
     REQUIRE(out[0].objects()->count == 2);
     for (uint32_t k = 0; k < 2; ++k) {
-      const saccade_object_t& o = item(out[0], k);
+      const saccade_object_t& o = presence_item(out[0], k);
       CHECK(attribute(o, "present") == float(c[2]));
       CHECK(attribute(o, "motion") == (c[0] == 1 ? 1.0f : 0.0f));
       CHECK(attribute(o, "sound") == (c[1] == 1 ? 1.0f : 0.0f));
     }
     // The boxes themselves pass unchanged, with their own attributes first.
-    CHECK(item(out[0], 0).box[2] == 30);
-    CHECK(item(out[0], 0).attribute_count == 4);
-    CHECK(attribute(item(out[0], 0), "area") == 5);
-    CHECK(item(out[0], 1).attribute_count == 3);
+    CHECK(presence_item(out[0], 0).box[2] == 30);
+    CHECK(presence_item(out[0], 0).attribute_count == 4);
+    CHECK(attribute(presence_item(out[0], 0), "area") == 5);
+    CHECK(presence_item(out[0], 1).attribute_count == 3);
   }
   // An empty vector and NaN are not detections.
   auto out = h.run(*node, {h.objects({}), h.vector({}),
@@ -55,24 +55,24 @@ TEST_CASE("presence: present = fine motion OR sound, for every combination") {
 
 TEST_CASE("presence: keep = present drops the boxes when nobody is present") {
   Harness h;
-  auto node = h.make(kId, {{"keep", "present"}});
+  auto node = h.make(kPresenceId, {{"keep", "present"}});
   const auto boxes = [&] { return h.objects({{"attention", 10, 20, 30, 40}}); };
   auto out = h.run(*node, {boxes(), h.vector({0}), h.vector({0})});
   CHECK(out[0].objects()->count == 0);
   CHECK(values_of(out[1])[0] == 0);
   out = h.run(*node, {boxes(), h.vector({0}), h.vector({1})});
   REQUIRE(out[0].objects()->count == 1);
-  CHECK(attribute(item(out[0], 0), "present") == 1);
+  CHECK(attribute(presence_item(out[0], 0), "present") == 1);
 }
 
 TEST_CASE("presence: existing decision attributes are overwritten; a full box is refused") {
   Harness h;
-  auto node = h.make(kId);
+  auto node = h.make(kPresenceId);
   auto out = h.run(*node, {h.objects({{"attention", 0, 0, 1, 1, {{"present", 1}, {"x", 2}}}}),
                            h.vector({0})});
-  CHECK(item(out[0], 0).attribute_count == 4);
-  CHECK(attribute(item(out[0], 0), "present") == 0);
-  CHECK(attribute(item(out[0], 0), "x") == 2);
+  CHECK(presence_item(out[0], 0).attribute_count == 4);
+  CHECK(attribute(presence_item(out[0], 0), "present") == 0);
+  CHECK(attribute(presence_item(out[0], 0), "x") == 2);
 
   std::vector<std::pair<std::string, float>> full;
   for (const char* name : {"a0", "a1", "a2", "a3", "a4", "a5", "a6", "a7"})

@@ -40,4 +40,4 @@ if(BUILD_TESTING)
   set_tests_properties(drivers PROPERTIES TIMEOUT 900)
 endif()
 
-saccade_unity_build(saccade_drivers)
+saccade_unity_build(saccade_drivers saccade_drivers_tests)

@@ -14,7 +14,7 @@
 using namespace saccade::test;
 
 namespace {
-const char* kId = "saccade.drivers.pantilt";
+const char* kPantiltId = "saccade.drivers.pantilt";
 enum { kImage, kState, kTruth, kObjects };
 
 PacketRef command(Harness& h, std::vector<float> values, std::vector<std::string> names = {}) {
@@ -54,7 +54,7 @@ Eigen::Vector3d optical_axis(const PacketRef& truth) {
 TEST_CASE("pantilt sim: +30 deg at 60 deg/s is reached after 0.5 s; the state follows") {
   const fs::path dir = scratch_dir("pantilt_slew");
   Harness h;
-  auto node = h.make(kId, {{"scene", write_test_scene(dir)}, {"width", "64"}, {"height", "48"},
+  auto node = h.make(kPantiltId, {{"scene", write_test_scene(dir)}, {"width", "64"}, {"height", "48"},
                            {"end", "0.7"}, {"noise", "false"}});
   for (int k = 0; k < 21; ++k) {
     CAPTURE(k);
@@ -87,7 +87,7 @@ TEST_CASE("pantilt sim: +30 deg at 60 deg/s is reached after 0.5 s; the state fo
 TEST_CASE("pantilt sim: commands beyond the limits are clamped with a warning; tilt looks up") {
   const fs::path dir = scratch_dir("pantilt_limits");
   Harness h;
-  auto node = h.make(kId, {{"scene", write_test_scene(dir)}, {"width", "32"}, {"height", "24"},
+  auto node = h.make(kPantiltId, {{"scene", write_test_scene(dir)}, {"width", "32"}, {"height", "24"},
                            {"pan_speed", "1000"}, {"tilt_speed", "1000"}, {"noise", "false"}});
   std::vector<std::vector<PacketRef>> inputs(1);
   inputs[0].push_back(command(h, {200.0f, -60.0f}));
@@ -119,13 +119,13 @@ TEST_CASE("pantilt sim: commands beyond the limits are clamped with a warning; t
 TEST_CASE("pantilt: bad commands, limits and the device backend give clear errors") {
   const fs::path dir = scratch_dir("pantilt_errors");
   Harness h;
-  CHECK(contains(h.create_error(kId, {{"backend", "device"}}),
+  CHECK(contains(h.create_error(kPantiltId, {{"backend", "device"}}),
                  "backend 'device' is not available yet in this build: use sim or file"));
   const std::string scene = write_test_scene(dir);
-  CHECK(contains(h.create_error(kId, {{"scene", scene}, {"pan_min", "10"}, {"pan_max", "0"}}),
+  CHECK(contains(h.create_error(kPantiltId, {{"scene", scene}, {"pan_min", "10"}, {"pan_max", "0"}}),
                  "must not exceed"));
-  CHECK(contains(h.create_error(kId, {{"backend", "file"}}), "needs param 'image'"));
-  auto node = h.make(kId, {{"scene", scene}, {"width", "32"}, {"height", "24"}});
+  CHECK(contains(h.create_error(kPantiltId, {{"backend", "file"}}), "needs param 'image'"));
+  auto node = h.make(kPantiltId, {{"scene", scene}, {"width", "32"}, {"height", "24"}});
   std::vector<std::vector<PacketRef>> inputs(1);
   inputs[0].push_back(command(h, {1.0f, 2.0f, 3.0f}));
   try {
@@ -145,7 +145,7 @@ TEST_CASE("pantilt file: images and recorded states are played back") {
              "{\"port\":\"vector\",\"timestamp_ns\":100,\"seq\":0,\"frame_id\":\"\",\"vector\":[1,2,0,0,0],\"names\":[\"pan\",\"tilt\",\"pan_speed\",\"tilt_speed\",\"moving\"]}\n"
              "{\"port\":\"vector\",\"timestamp_ns\":200,\"seq\":1,\"frame_id\":\"\",\"vector\":[3,4,0,0,0],\"names\":[\"pan\",\"tilt\",\"pan_speed\",\"tilt_speed\",\"moving\"]}\n");
   Harness h;
-  auto node = h.make(kId, {{"backend", "file"}, {"image", dir.string()},
+  auto node = h.make(kPantiltId, {{"backend", "file"}, {"image", dir.string()},
                            {"states", (dir / "states.jsonl").string()}});
   auto a = node->process({{}}, 0);
   auto b = node->process({{}}, 0);

@@ -12,20 +12,20 @@
 using namespace saccade::test;
 
 namespace {
-const char* kId = "saccade.drivers.sick3d";
-enum { kRange, kReflectance, kPoints, kTruth, kObjects };
+const char* kSick3dId = "saccade.drivers.sick3d";
+enum { kRange, kReflectance, kPoints, kSickTruth, kSickObjects };
 }  // namespace
 
 TEST_CASE("sick3d sim: sizes, organized points, timestamps, the range to the far wall") {
   const fs::path dir = scratch_dir("sick3d_sim");
   Harness h;
-  auto node = h.make(kId, {{"scene", write_test_scene(dir)}, {"scan_time", "0.4"},
+  auto node = h.make(kSick3dId, {{"scene", write_test_scene(dir)}, {"scan_time", "0.4"},
                            {"end", "0.8"}, {"noise", "false"}});
   const auto scans = run_all(*node);
   REQUIRE(scans.size() == 2);
   for (size_t i = 0; i < scans.size(); ++i) {
     CAPTURE(i);
-    for (int k : {kRange, kReflectance, kPoints, kTruth, kObjects})
+    for (int k : {kRange, kReflectance, kPoints, kSickTruth, kSickObjects})
       CHECK(scans[i][size_t(k)]->timestamp_ns == std::llround(i * 0.4e9));
     const cv::Mat range = mat_of(scans[i][kRange]), refl = mat_of(scans[i][kReflectance]);
     REQUIRE(range.size() == cv::Size(181, 210));
@@ -61,7 +61,7 @@ TEST_CASE("sick3d sim: sizes, organized points, timestamps, the range to the far
     CHECK(range.at<float>(105, 90) == doctest::Approx(7.5 / std::cos(tilt)).epsilon(1e-4));
     // The crate (x 2.7..3.3, y 0.9..1.5, 0.8 high) is to the left; its top is 0.1 m above the
     // scanner, so it straddles the horizontal rows.
-    const auto doc = nlohmann::json::parse(text_of(scans[i][kTruth]));
+    const auto doc = nlohmann::json::parse(text_of(scans[i][kSickTruth]));
     bool crate = false;
     for (const auto& s : doc["solids"]) {
       if (s["id"] != "crate") continue;
@@ -83,7 +83,7 @@ TEST_CASE("sick3d file: an ASCII PCD written by hand gives range |p| and reflect
              "COUNT 1 1 1 1\nWIDTH 3\nHEIGHT 2\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 6\nDATA ascii\n"
              "3 4 0 0.5\nnan nan nan 0\n0 0 2 1\n1 2 2 0.25\n0 -5 0 0.75\n6 0 8 0.1\n");
   Harness h;
-  auto node = h.make(kId, {{"backend", "file"}, {"pcd", dir.string()}, {"scan_time", "2"}});
+  auto node = h.make(kSick3dId, {{"backend", "file"}, {"pcd", dir.string()}, {"scan_time", "2"}});
   const auto scans = run_all(*node);
   REQUIRE(scans.size() == 1);
   const cv::Mat range = mat_of(scans[0][kRange]), refl = mat_of(scans[0][kReflectance]);
@@ -95,19 +95,19 @@ TEST_CASE("sick3d file: an ASCII PCD written by hand gives range |p| and reflect
     CHECK(refl.at<float>(k / 3, k % 3) == intensity[k]);
   }
   CHECK(scans[0][kPoints].points()->height == 2);
-  CHECK(scans[0][kTruth].get() == nullptr);  // no truth recorded
+  CHECK(scans[0][kSickTruth].get() == nullptr);  // no truth recorded
 
   write_text(dir / "scan_1.pcd",
              "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 1\nHEIGHT 1\n"
              "POINTS 1\nDATA ascii\n1 2 3\n");
-  auto again = h.make(kId, {{"backend", "file"}, {"pcd", (dir / "scan_1.pcd").string()}});
+  auto again = h.make(kSick3dId, {{"backend", "file"}, {"pcd", (dir / "scan_1.pcd").string()}});
   try {
     again->process({}, 0);
     FAIL("a PCD without intensity was accepted");
   } catch (const saccade::host::NodeError& e) {
     CHECK(contains(e.what(), "no field 'intensity'"));
   }
-  CHECK(contains(h.create_error(kId, {{"backend", "device"}}),
+  CHECK(contains(h.create_error(kSick3dId, {{"backend", "device"}}),
                  "backend 'device' is not available yet in this build: use sim or file"));
-  CHECK(contains(h.create_error(kId, {{"backend", "file"}}), "needs param 'pcd'"));
+  CHECK(contains(h.create_error(kSick3dId, {{"backend", "file"}}), "needs param 'pcd'"));
 }

@@ -13,14 +13,14 @@
 using namespace saccade::test;
 
 namespace {
-const char* kId = "saccade.drivers.xtion";
-enum { kColor, kDepth, kAudio, kTruth, kObjects };
+const char* kXtionId = "saccade.drivers.xtion";
+enum { kColor, kDepth, kAudio, kXtionTruth, kXtionObjects };
 }  // namespace
 
 TEST_CASE("xtion sim: sizes, formats, intrinsics, timestamps, audio blocks, end of stream") {
   const fs::path dir = scratch_dir("xtion_sim");
   Harness h;
-  auto node = h.make(kId, {{"scene", write_test_scene(dir)}, {"end", "0.2"}});
+  auto node = h.make(kXtionId, {{"scene", write_test_scene(dir)}, {"end", "0.2"}});
   const auto calls = run_all(*node);
   REQUIRE(calls.size() == 6);  // frames at 0, 1/30, ..., 5/30 < 0.2 s
   for (size_t i = 0; i < calls.size(); ++i) {
@@ -48,7 +48,7 @@ TEST_CASE("xtion sim: sizes, formats, intrinsics, timestamps, audio blocks, end 
     CHECK(audio->sample_rate == 44100);
     CHECK(audio->channels == 2);
     CHECK(audio->frames == 1470);
-    for (int k : {kColor, kDepth, kAudio, kTruth, kObjects}) CHECK(out[k]->timestamp_ns == ts);
+    for (int k : {kColor, kDepth, kAudio, kXtionTruth, kXtionObjects}) CHECK(out[k]->timestamp_ns == ts);
     CHECK(std::string(out[kColor]->frame_id) == "xtion");
     CHECK(std::string(out[kAudio]->frame_id) == "microphones");
   }
@@ -63,11 +63,11 @@ TEST_CASE("xtion sim: sizes, formats, intrinsics, timestamps, audio blocks, end 
 TEST_CASE("xtion sim: truth documents and objects describe the walker") {
   const fs::path dir = scratch_dir("xtion_truth");
   Harness h;
-  auto node = h.make(kId, {{"scene", write_test_scene(dir)}, {"end", "0.1"}, {"noise", "false"}});
+  auto node = h.make(kXtionId, {{"scene", write_test_scene(dir)}, {"end", "0.1"}, {"noise", "false"}});
   const auto calls = run_all(*node);
   REQUIRE(calls.size() == 3);
   for (size_t i = 0; i < calls.size(); ++i) {
-    const auto doc = nlohmann::json::parse(text_of(calls[i][kTruth]));
+    const auto doc = nlohmann::json::parse(text_of(calls[i][kXtionTruth]));
     CHECK(doc["sensor"] == "xtion");
     CHECK(doc["room"] == "office");
     CHECK(doc["t"].get<double>() == doctest::Approx(i / 30.0));
@@ -88,7 +88,7 @@ TEST_CASE("xtion sim: truth documents and objects describe the walker") {
     CHECK(doc["sounds"][0]["id"] == "radio");
     CHECK(doc["sounds"][0]["azimuth"].get<double>() == doctest::Approx(std::atan2(1.0, 4.5)).epsilon(0.1));
 
-    const saccade_objects_t* objects = calls[i][kObjects].objects();
+    const saccade_objects_t* objects = calls[i][kXtionObjects].objects();
     REQUIRE(objects);
     REQUIRE(objects->count == doc["people"].size() + doc["solids"].size());
     const saccade_object_t& o = objects->items[0];
@@ -110,9 +110,9 @@ TEST_CASE("xtion sim: the same seed gives the same bytes, another seed other noi
   const fs::path dir = scratch_dir("xtion_determinism");
   const std::string scene = write_test_scene(dir);
   Harness h;
-  auto a = h.make(kId, {{"scene", scene}, {"end", "0.07"}});
-  auto b = h.make(kId, {{"scene", scene}, {"end", "0.07"}});
-  auto c = h.make(kId, {{"scene", scene}, {"end", "0.07"}, {"seed", "99"}});
+  auto a = h.make(kXtionId, {{"scene", scene}, {"end", "0.07"}});
+  auto b = h.make(kXtionId, {{"scene", scene}, {"end", "0.07"}});
+  auto c = h.make(kXtionId, {{"scene", scene}, {"end", "0.07"}, {"seed", "99"}});
   const auto ra = run_all(*a), rb = run_all(*b), rc = run_all(*c);
   REQUIRE(ra.size() == 3);
   REQUIRE(rb.size() == 3);
@@ -123,13 +123,13 @@ TEST_CASE("xtion sim: the same seed gives the same bytes, another seed other noi
     const auto* x = ra[i][kAudio].audio();
     const auto* y = rb[i][kAudio].audio();
     CHECK(std::memcmp(x->data, y->data, sizeof(float) * x->frames * x->channels) == 0);
-    CHECK(text_of(ra[i][kTruth]) == text_of(rb[i][kTruth]));
+    CHECK(text_of(ra[i][kXtionTruth]) == text_of(rb[i][kXtionTruth]));
     CHECK(image_bytes(ra[i][kColor]) != image_bytes(rc[i][kColor]));
     CHECK(image_bytes(ra[i][kDepth]) != image_bytes(rc[i][kDepth]));
   }
   // A window of the scene renders the same frames as the whole run: frame 2 of [0, 0.07)
   // equals the first frame of a run starting at 2/30 s.
-  auto d = h.make(kId, {{"scene", scene}, {"start", "0.066"}, {"end", "0.07"}});
+  auto d = h.make(kXtionId, {{"scene", scene}, {"start", "0.066"}, {"end", "0.07"}});
   const auto rd = run_all(*d);
   REQUIRE(rd.size() == 1);
   CHECK(image_bytes(rd[0][kColor]) == image_bytes(ra[2][kColor]));
@@ -139,15 +139,15 @@ TEST_CASE("xtion sim: the same seed gives the same bytes, another seed other noi
 TEST_CASE("xtion: the device backend and bad params are refused with clear messages") {
   const fs::path dir = scratch_dir("xtion_errors");
   Harness h;
-  const std::string device = h.create_error(kId, {{"backend", "device"}});
+  const std::string device = h.create_error(kXtionId, {{"backend", "device"}});
   CHECK(contains(device, "backend 'device' is not available yet in this build: use sim or file"));
-  CHECK(contains(h.create_error(kId, {}), "needs param 'scene'"));
-  CHECK(contains(h.create_error(kId, {{"backend", "file"}}), "needs param 'color'"));
-  CHECK(contains(h.create_error(kId, {{"backend", "file"}, {"color", (dir / "none").string()}}),
+  CHECK(contains(h.create_error(kXtionId, {}), "needs param 'scene'"));
+  CHECK(contains(h.create_error(kXtionId, {{"backend", "file"}}), "needs param 'color'"));
+  CHECK(contains(h.create_error(kXtionId, {{"backend", "file"}, {"color", (dir / "none").string()}}),
                  "no such file or directory"));
   write_text(dir / "bad.yaml", "name: bad\nrooms: 3\n");
-  CHECK(contains(h.create_error(kId, {{"scene", (dir / "bad.yaml").string()}}), "bad.yaml:"));
+  CHECK(contains(h.create_error(kXtionId, {{"scene", (dir / "bad.yaml").string()}}), "bad.yaml:"));
   const std::string scene = write_test_scene(dir);
-  CHECK(contains(h.create_error(kId, {{"scene", scene}, {"mount", "nose"}}), "no sensor mount 'nose'"));
-  CHECK(contains(h.create_error(kId, {{"scene", scene}, {"start", "2"}}), "no frame between"));
+  CHECK(contains(h.create_error(kXtionId, {{"scene", scene}, {"mount", "nose"}}), "no sensor mount 'nose'"));
+  CHECK(contains(h.create_error(kXtionId, {{"scene", scene}, {"start", "2"}}), "no frame between"));
 }

@@ -15,3 +15,5 @@ if(BUILD_TESTING)
     SACCADE_TEST_DIR="${CMAKE_CURRENT_BINARY_DIR}/test_scratch")
   add_test(NAME fusion COMMAND saccade_fusion_tests)
 endif()
+
+saccade_unity_build(saccade_fusion saccade_fusion_tests)

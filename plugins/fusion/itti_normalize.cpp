@@ -40,8 +40,8 @@
 namespace saccade::fusion {
 namespace {
 
-constexpr uint32_t kInputs = 8;
-constexpr std::array<const char*, kInputs> kNames = {"in0", "in1", "in2", "in3",
+constexpr uint32_t kIttiInputs = 8;
+constexpr std::array<const char*, kIttiInputs> kIttiNames = {"in0", "in1", "in2", "in3",
                                                      "in4", "in5", "in6", "in7"};
 
 class IttiNormalize : public Node {
@@ -61,8 +61,8 @@ class IttiNormalize : public Node {
         .flags(SACCADE_NODE_DETERMINISTIC)
         .input(Port::image("in0", {SACCADE_PIXEL_GRAY32F})
                    .doc("First map; the output has its size. Skipped when all zero or flat."));
-    for (uint32_t k = 1; k < kInputs; ++k)
-      d.input(Port::image(kNames[k], {SACCADE_PIXEL_GRAY32F})
+    for (uint32_t k = 1; k < kIttiInputs; ++k)
+      d.input(Port::image(kIttiNames[k], {SACCADE_PIXEL_GRAY32F})
                   .optional()
                   .doc("Further map; resized to the size of in0; skipped when absent, all zero "
                        "or flat."));
@@ -106,7 +106,7 @@ class IttiNormalize : public Node {
     peaks_.fill(0.0f);
     weights_.fill(0.0f);
     float inputs_max = 0;
-    for (uint32_t k = 0; k < kInputs; ++k) {
+    for (uint32_t k = 0; k < kIttiInputs; ++k) {
       const Input in = ctx.input(k);
       if (!in.present()) continue;
       const Range r = prepare_clipped(in.latest().image(), size, interpolation_, scratch_, map_);
@@ -148,18 +148,18 @@ class IttiNormalize : public Node {
   }
 
   static void write_vector(Context& ctx, const char* port,
-                           const std::array<float, kInputs>& values) {
-    Output<saccade_vector_t> v = ctx.alloc_vector(port, kInputs, true);
-    for (uint32_t k = 0; k < kInputs; ++k) {
+                           const std::array<float, kIttiInputs>& values) {
+    Output<saccade_vector_t> v = ctx.alloc_vector(port, kIttiInputs, true);
+    for (uint32_t k = 0; k < kIttiInputs; ++k) {
       v->data[k] = values[k];
-      set_name(*v, k, kNames[k]);
+      set_name(*v, k, kIttiNames[k]);
     }
   }
 
   float range_, peak_fraction_;
   FinalScale scale_;
   int interpolation_;
-  std::array<float, kInputs> peaks_{}, weights_{};
+  std::array<float, kIttiInputs> peaks_{}, weights_{};
   // Reused across calls.
   cv::Mat sum_, map_, scratch_, visited_;
   std::vector<cv::Point> stack_;

@@ -10,7 +10,7 @@
 using namespace saccade::test;
 
 namespace {
-const char* kId = "saccade.fusion.itti_normalize";
+const char* kIttiId = "saccade.fusion.itti_normalize";
 
 cv::Mat peaks(int rows, int cols, std::initializer_list<std::pair<cv::Point, float>> at) {
   cv::Mat m(rows, cols, CV_32F, cv::Scalar(0));
@@ -18,14 +18,14 @@ cv::Mat peaks(int rows, int cols, std::initializer_list<std::pair<cv::Point, flo
   return m;
 }
 
-std::vector<float> first(const std::vector<float>& v, size_t n) {
+std::vector<float> first_values(const std::vector<float>& v, size_t n) {
   return std::vector<float>(v.begin(), v.begin() + long(n));
 }
 }  // namespace
 
 TEST_CASE("itti_normalize: two equally strong peaks are suppressed, a single one is kept") {
   Harness h;
-  auto node = h.make(kId);
+  auto node = h.make(kIttiId);
   // The maps of uniqueness_test.cpp's Fig. 5 case. A: two peaks of 1 → m̄ = 1, (1 − 1)² = 0;
   // B: one peak → no other maximum, m̄ = 0, weight 1. The sum is B alone, where w() kept A's
   // peaks at 0.707.
@@ -33,8 +33,8 @@ TEST_CASE("itti_normalize: two equally strong peaks are suppressed, a single one
   const cv::Mat b = peaks(5, 11, {{{5, 2}, 1.0f}});
   auto out = h.run(*node, {h.map(a), h.map(b)});
   CHECK(max_difference(mat_of(out[0]), b) < 1e-6);
-  CHECK(first(values_of(out[1]), 3) == std::vector<float>{2, 1, 0});
-  CHECK(first(values_of(out[2]), 3) == std::vector<float>{0, 1, 0});
+  CHECK(first_values(values_of(out[1]), 3) == std::vector<float>{2, 1, 0});
+  CHECK(first_values(values_of(out[2]), 3) == std::vector<float>{0, 1, 0});
 }
 
 TEST_CASE("itti_normalize: rescaling to [0, M] and the mean of the other maxima") {
@@ -43,7 +43,7 @@ TEST_CASE("itti_normalize: rescaling to [0, M] and the mean of the other maxima"
   // peak_fraction 0.1 all count: m̄ = (.5 + .5 + .25) / 3 = 5/12, weight (7/12)².
   const cv::Mat a = peaks(5, 12, {{{1, 1}, 4.0f}, {{5, 1}, 2.0f}, {{9, 1}, 2.0f},
                                   {{5, 3}, 1.0f}});
-  auto node = h.make(kId);
+  auto node = h.make(kIttiId);
   auto out = h.run(*node, {h.map(a)});
   const double w = (7.0 / 12) * (7.0 / 12);
   CHECK(values_of(out[1])[0] == 4);
@@ -52,11 +52,11 @@ TEST_CASE("itti_normalize: rescaling to [0, M] and the mean of the other maxima"
 
   // peak_fraction 0.3 leaves out the .25: m̄ = .5, weight .25. M = 2: everything doubles,
   // m̄ = 1, weight (2 − 1)² = 1, the map [0, 2] · 1.
-  auto strict = h.make(kId, {{"peak_fraction", "0.3"}});
+  auto strict = h.make(kIttiId, {{"peak_fraction", "0.3"}});
   out = h.run(*strict, {h.map(a)});
   CHECK(values_of(out[1])[0] == 3);
   CHECK(values_of(out[2])[0] == doctest::Approx(0.25));
-  auto range2 = h.make(kId, {{"peak_fraction", "0.3"}, {"range", "2"}});
+  auto range2 = h.make(kIttiId, {{"peak_fraction", "0.3"}, {"range", "2"}});
   out = h.run(*range2, {h.map(a)});
   CHECK(values_of(out[2])[0] == doctest::Approx(1.0));
   CHECK(max_difference(mat_of(out[0]), a * 0.5) < 1e-6);
@@ -65,24 +65,24 @@ TEST_CASE("itti_normalize: rescaling to [0, M] and the mean of the other maxima"
   out = h.run(*node, {h.map(a + 1.0f)});
   CHECK(max_difference(mat_of(out[0]), a * (w / 4)) < 1e-6);
   // scale: one → the sum divided by its maximum.
-  auto one = h.make(kId, {{"scale", "one"}});
+  auto one = h.make(kIttiId, {{"scale", "one"}});
   out = h.run(*one, {h.map(a)});
   CHECK(max_difference(mat_of(out[0]), a / 4) < 1e-6);
 }
 
 TEST_CASE("itti_normalize: flat, absent and all-zero maps are skipped") {
   Harness h;
-  auto node = h.make(kId);
+  auto node = h.make(kIttiId);
   const cv::Mat a = peaks(3, 3, {{{1, 1}, 2.0f}});
   auto out = h.run(*node, {h.map(cv::Mat(3, 3, CV_32F, cv::Scalar(5))), PacketRef(),
                            h.map(cv::Mat::zeros(3, 3, CV_32F)), h.map(a)});
   CHECK(max_difference(mat_of(out[0]), a / 2) < 1e-6);
-  CHECK(first(values_of(out[1]), 4) == std::vector<float>{0, 0, 0, 1});
+  CHECK(first_values(values_of(out[1]), 4) == std::vector<float>{0, 0, 0, 1});
 }
 
 TEST_CASE("itti_normalize: random plateau-rich maps match numpy/scipy") {
   Harness h;
-  auto node = h.make(kId);
+  auto node = h.make(kIttiId);
   const auto dir = scratch_dir(SACCADE_TEST_DIR, "itti_normalize");
   std::vector<cv::Mat> maps;
   for (unsigned seed = 4; seed <= 5; ++seed) {
@@ -123,7 +123,7 @@ total.astype(np.float32).tofile('fused.f32')
   REQUIRE(printed);
   CHECK(counts[0] > 2);
   auto out = h.run(*node, {h.map(maps[0]), h.map(maps[1])});
-  CHECK(first(values_of(out[1]), 2) == counts);
+  CHECK(first_values(values_of(out[1]), 2) == counts);
   const auto fused = read_binary<float>(dir / "fused.f32");
   REQUIRE(fused.size() == 19u * 26u);
   CHECK(max_difference(mat_of(out[0]), cv::Mat(19, 26, CV_32F, (void*)fused.data())) < 1e-5);

@@ -43,8 +43,8 @@
 namespace saccade::fusion {
 namespace {
 
-constexpr uint32_t kInputs = 8;
-constexpr std::array<const char*, kInputs> kNames = {"in0", "in1", "in2", "in3",
+constexpr uint32_t kUniquenessInputs = 8;
+constexpr std::array<const char*, kUniquenessInputs> kNames = {"in0", "in1", "in2", "in3",
                                                      "in4", "in5", "in6", "in7"};
 
 class Uniqueness : public Node {
@@ -63,7 +63,7 @@ class Uniqueness : public Node {
         .flags(SACCADE_NODE_DETERMINISTIC)
         .input(Port::image("in0", {SACCADE_PIXEL_GRAY32F})
                    .doc("First map; the output has its size. Skipped when all zero."));
-    for (uint32_t k = 1; k < kInputs; ++k)
+    for (uint32_t k = 1; k < kUniquenessInputs; ++k)
       d.input(Port::image(kNames[k], {SACCADE_PIXEL_GRAY32F})
                   .optional()
                   .doc("Further map; resized to the size of in0; skipped when absent or all "
@@ -103,7 +103,7 @@ class Uniqueness : public Node {
     peaks_.fill(0.0f);
     weights_.fill(0.0f);
     float inputs_max = 0;
-    for (uint32_t k = 0; k < kInputs; ++k) {
+    for (uint32_t k = 0; k < kUniquenessInputs; ++k) {
       const Input in = ctx.input(k);
       if (!in.present()) continue;
       const Range r = prepare_clipped(in.latest().image(), size, interpolation_, scratch_, map_);
@@ -131,9 +131,9 @@ class Uniqueness : public Node {
 
  private:
   static void write_vector(Context& ctx, const char* port,
-                           const std::array<float, kInputs>& values) {
-    Output<saccade_vector_t> v = ctx.alloc_vector(port, kInputs, true);
-    for (uint32_t k = 0; k < kInputs; ++k) {
+                           const std::array<float, kUniquenessInputs>& values) {
+    Output<saccade_vector_t> v = ctx.alloc_vector(port, kUniquenessInputs, true);
+    for (uint32_t k = 0; k < kUniquenessInputs; ++k) {
       v->data[k] = values[k];
       set_name(*v, k, kNames[k]);
     }
@@ -142,7 +142,7 @@ class Uniqueness : public Node {
   float peak_fraction_;
   FinalScale scale_;
   int interpolation_;
-  std::array<float, kInputs> peaks_{}, weights_{};
+  std::array<float, kUniquenessInputs> peaks_{}, weights_{};
   // Reused across calls.
   cv::Mat sum_, map_, scratch_, visited_;
   std::vector<cv::Point> stack_;

@@ -11,7 +11,7 @@
 using namespace saccade::test;
 
 namespace {
-const char* kId = "saccade.fusion.uniqueness";
+const char* kUniquenessId = "saccade.fusion.uniqueness";
 
 // A rows×cols map of zeros with `value` at each (x, y) of `at`.
 cv::Mat peaks(int rows, int cols, std::initializer_list<cv::Point> at, float value = 1.0f) {
@@ -27,7 +27,7 @@ std::vector<float> first(const std::vector<float>& v, size_t n) {
 
 TEST_CASE("uniqueness: two equally strong peaks keep their weight (Fig. 5)") {
   Harness h;
-  auto node = h.make(kId);
+  auto node = h.make(kUniquenessId);
   // A: two peaks of 1; B: one peak of 1. w(A) = A / sqrt(2), w(B) = B; the sum's maximum is 1,
   // the largest input value, so n(0, 1) leaves it: the two peaks stay at 1/sqrt(2) = 0.707
   // next to the single one at 1 (N() would give them 0: itti_normalize_test.cpp).
@@ -46,7 +46,7 @@ TEST_CASE("uniqueness: two equally strong peaks keep their weight (Fig. 5)") {
 
 TEST_CASE("uniqueness: one peak among many favours the single-peak map") {
   Harness h;
-  auto node = h.make(kId);
+  auto node = h.make(kUniquenessId);
   // A: one peak of 1; B: four peaks of 1 (one white object, four black ones): w(B) = B / 2.
   const cv::Mat a = peaks(6, 12, {{2, 1}});
   const cv::Mat b = peaks(6, 12, {{6, 1}, {9, 1}, {6, 4}, {9, 4}});
@@ -64,22 +64,22 @@ TEST_CASE("uniqueness: n(0, m) scales the sum to the largest input value") {
   cv::Mat a = peaks(3, 6, {{1, 1}}, 2.0f);
   cv::Mat b = peaks(3, 6, {{1, 1}}, 4.0f);
   b.at<float>(1, 2) = 3.0f;
-  auto paper = h.make(kId);
+  auto paper = h.make(kUniquenessId);
   auto out = h.run(*paper, {h.map(a), h.map(b)});
   CHECK(max_difference(mat_of(out[0]), (a + b) * (4.0f / 6.0f)) < 1e-6);
   CHECK(first(values_of(out[1]), 2) == std::vector<float>{1, 1});
 
-  auto one = h.make(kId, {{"scale", "one"}});
+  auto one = h.make(kUniquenessId, {{"scale", "one"}});
   out = h.run(*one, {h.map(a), h.map(b)});
   CHECK(max_difference(mat_of(out[0]), (a + b) / 6.0f) < 1e-6);
-  auto none = h.make(kId, {{"scale", "none"}});
+  auto none = h.make(kUniquenessId, {{"scale", "none"}});
   out = h.run(*none, {h.map(a), h.map(b)});
   CHECK(max_difference(mat_of(out[0]), a + b) < 1e-6);
 }
 
 TEST_CASE("uniqueness: what counts as a local maximum") {
   Harness h;
-  auto node = h.make(kId);  // peak_fraction 0.5
+  auto node = h.make(kUniquenessId);  // peak_fraction 0.5
   // Row 1: a 2×2 plateau of 1 (one maximum), a flat shoulder of 0.6 beside a 0.9 (none: the
   // 0.9 is the maximum), a corner peak of 0.7 (counts: the border is ignored), a lone 0.4
   // (below 0.5 · 1).
@@ -94,15 +94,15 @@ TEST_CASE("uniqueness: what counts as a local maximum") {
   // A single map is divided by sqrt(3) and scaled back to its own maximum: unchanged.
   CHECK(max_difference(mat_of(out[0]), m) < 1e-6);
 
-  auto all = h.make(kId, {{"peak_fraction", "0"}});
+  auto all = h.make(kUniquenessId, {{"peak_fraction", "0"}});
   CHECK(values_of(h.run(*all, {h.map(m)})[1])[0] == 4);  // + the 0.4
-  auto top = h.make(kId, {{"peak_fraction", "1"}});
+  auto top = h.make(kUniquenessId, {{"peak_fraction", "1"}});
   CHECK(values_of(h.run(*top, {h.map(m)})[1])[0] == 1);  // only the plateau of 1
 }
 
 TEST_CASE("uniqueness: absent, all-zero, NaN and negative maps; resizing to in0") {
   Harness h;
-  auto node = h.make(kId);
+  auto node = h.make(kUniquenessId);
   const cv::Mat a = peaks(4, 4, {{1, 1}});
   cv::Mat bad(4, 4, CV_32F, cv::Scalar(-2));
   bad.at<float>(0, 0) = std::numeric_limits<float>::quiet_NaN();
@@ -115,7 +115,7 @@ TEST_CASE("uniqueness: absent, all-zero, NaN and negative maps; resizing to in0"
 
   // All-zero in0: skipped, but it sets the size; a 2×2 map of 4 everywhere (one plateau) is
   // resized (nearest) to 4×4 and is the result.
-  auto nearest = h.make(kId, {{"interpolation", "nearest"}});
+  auto nearest = h.make(kUniquenessId, {{"interpolation", "nearest"}});
   out = h.run(*nearest, {h.map(cv::Mat::zeros(4, 4, CV_32F)),
                          h.map(cv::Mat(2, 2, CV_32F, cv::Scalar(4)))});
   CHECK(max_difference(mat_of(out[0]), cv::Mat(4, 4, CV_32F, cv::Scalar(4))) < 1e-6);
@@ -129,7 +129,7 @@ TEST_CASE("uniqueness: absent, all-zero, NaN and negative maps; resizing to in0"
 
 TEST_CASE("uniqueness: random plateau-rich maps match numpy/scipy") {
   Harness h;
-  auto node = h.make(kId);
+  auto node = h.make(kUniquenessId);
   const auto dir = scratch_dir(SACCADE_TEST_DIR, "uniqueness");
   // Blurred noise quantized to steps of 0.05: many maxima, many of them plateaus.
   std::vector<cv::Mat> maps;
@@ -186,7 +186,7 @@ TEST_CASE("uniqueness and itti_normalize: four 91×53 maps, same result every ca
     cv::GaussianBlur(m, m, cv::Size(0, 0), 2.0);
     maps.push_back(h.map(m));
   }
-  for (const std::string id : {kId, "saccade.fusion.itti_normalize"}) {
+  for (const std::string id : {kUniquenessId, "saccade.fusion.itti_normalize"}) {
     CAPTURE(id);
     auto node = h.make(id);
     const cv::Mat reference = mat_of(h.run(*node, maps)[0]);

@@ -41,7 +41,7 @@ namespace saccade::fusion {
 namespace {
 
 constexpr uint32_t kMaxInputs = 8;
-constexpr std::array<const char*, kMaxInputs> kInputs = {"in0", "in1", "in2", "in3",
+constexpr std::array<const char*, kMaxInputs> kWeightedSumInputs = {"in0", "in1", "in2", "in3",
                                                          "in4", "in5", "in6", "in7"};
 
 std::vector<std::string> split_names(const std::string& text, size_t weight_count) {
@@ -64,7 +64,7 @@ std::vector<std::string> split_names(const std::string& text, size_t weight_coun
                                   std::to_string(weight_count) +
                                   " weights; give one name per weight, or none");
   }
-  for (size_t k = names.size(); k < weight_count; ++k) names.push_back(kInputs[k]);
+  for (size_t k = names.size(); k < weight_count; ++k) names.push_back(kWeightedSumInputs[k]);
   names.insert(names.begin(), "base");
   return names;
 }
@@ -85,7 +85,7 @@ class WeightedSum : public Node {
         .flags(SACCADE_NODE_DETERMINISTIC)
         .input(Port::image("base", {SACCADE_PIXEL_GRAY32F})
                    .doc("Map the others are added to; the output has its size."));
-    for (const char* name : kInputs)
+    for (const char* name : kWeightedSumInputs)
       d.input(Port::image(name, {SACCADE_PIXEL_GRAY32F})
                   .optional()
                   .doc("Map added with the weight of the same index in `weights`; skipped when "
@@ -154,7 +154,7 @@ class WeightedSum : public Node {
         // Connected but without a weight: ignored, with one warning per run (the validator and
         // generic tools connect every optional input).
         if (!warned_[k])
-          warn(std::string("input '") + kInputs[k] + "' has a packet but param 'weights' gives " +
+          warn(std::string("input '") + kWeightedSumInputs[k] + "' has a packet but param 'weights' gives " +
                "only " + std::to_string(weights_.size()) + " weights (in0..in" +
                std::to_string(weights_.size() - 1) + "): it is ignored; add its weight");
         warned_[k] = true;

@@ -4,79 +4,79 @@
 using namespace saccade::test;
 
 namespace {
-const char* kId = "saccade.fusion.weighted_sum";
+const char* kWeightedSumId = "saccade.fusion.weighted_sum";
 
-cv::Mat m22(float a, float b, float c, float d) { return (cv::Mat_<float>(2, 2) << a, b, c, d); }
+cv::Mat weighted_m22(float a, float b, float c, float d) { return (cv::Mat_<float>(2, 2) << a, b, c, d); }
 }  // namespace
 
 TEST_CASE("weighted_sum: normalized after each addition, in port order") {
   Harness h;
-  auto node = h.make(kId, {{"weights", "[0.6, 0.6]"}});
+  auto node = h.make(kWeightedSumId, {{"weights", "[0.6, 0.6]"}});
   // S = [1 0; 0 .5]; + .6·[1 0; 0 0] = [1.6 0; 0 .5] → /1.6 = [1 0; 0 .3125];
   // + .6·[0 0; 0 1] = [1 0; 0 .9125] (max 1, unchanged).
-  auto out = h.run(*node, {h.map(m22(1, 0, 0, 0.5f)), h.map(m22(1, 0, 0, 0)),
-                           h.map(m22(0, 0, 0, 1))});
-  CHECK(max_difference(mat_of(out[0]), m22(1, 0, 0, 0.9125f)) < 1e-6);
+  auto out = h.run(*node, {h.map(weighted_m22(1, 0, 0, 0.5f)), h.map(weighted_m22(1, 0, 0, 0)),
+                           h.map(weighted_m22(0, 0, 0, 1))});
+  CHECK(max_difference(mat_of(out[0]), weighted_m22(1, 0, 0, 0.9125f)) < 1e-6);
   CHECK(values_of(out[1]) == std::vector<float>{1, 1, 1});
   CHECK(names_of(out[1]) == std::vector<std::string>{"base", "in0", "in1"});
   // Normalizing only at the end would give [1.6 0; 0 1.1] / 1.6 = [1 0; 0 .6875]: the order
   // matters and the test above tells them apart.
 
   // Inputs are normalized first: [2 0; 0 1] is the same base as [1 0; 0 .5].
-  out = h.run(*node, {h.map(m22(2, 0, 0, 1)), h.map(m22(3, 0, 0, 0)), h.map(m22(0, 0, 0, 7))});
-  CHECK(max_difference(mat_of(out[0]), m22(1, 0, 0, 0.9125f)) < 1e-6);
+  out = h.run(*node, {h.map(weighted_m22(2, 0, 0, 1)), h.map(weighted_m22(3, 0, 0, 0)), h.map(weighted_m22(0, 0, 0, 7))});
+  CHECK(max_difference(mat_of(out[0]), weighted_m22(1, 0, 0, 0.9125f)) < 1e-6);
 }
 
 TEST_CASE("weighted_sum: absent and all-zero maps are skipped, weights stay with their port") {
   Harness h;
-  auto node = h.make(kId, {{"weights", "[0.6, 0.3]"}, {"names", "fine, sound"}});
+  auto node = h.make(kWeightedSumId, {{"weights", "[0.6, 0.3]"}, {"names", "fine, sound"}});
   // in0 all zero: skipped (no renormalization); in1 = [0 0; 0 1] with weight 0.3:
   // [1 0; 0 .5] + .3·[0 0; 0 1] = [1 0; 0 .8].
-  auto out = h.run(*node, {h.map(m22(1, 0, 0, 0.5f)), h.map(m22(0, 0, 0, 0)),
-                           h.map(m22(0, 0, 0, 1))});
-  CHECK(max_difference(mat_of(out[0]), m22(1, 0, 0, 0.8f)) < 1e-6);
+  auto out = h.run(*node, {h.map(weighted_m22(1, 0, 0, 0.5f)), h.map(weighted_m22(0, 0, 0, 0)),
+                           h.map(weighted_m22(0, 0, 0, 1))});
+  CHECK(max_difference(mat_of(out[0]), weighted_m22(1, 0, 0, 0.8f)) < 1e-6);
   CHECK(values_of(out[1]) == std::vector<float>{1, 0, 1});
   CHECK(names_of(out[1]) == std::vector<std::string>{"base", "fine", "sound"});
 
   // Only the base: its normalized copy.
-  out = h.run(*node, {h.map(m22(4, 0, 0, 2))});
-  CHECK(max_difference(mat_of(out[0]), m22(1, 0, 0, 0.5f)) < 1e-6);
+  out = h.run(*node, {h.map(weighted_m22(4, 0, 0, 2))});
+  CHECK(max_difference(mat_of(out[0]), weighted_m22(1, 0, 0, 0.5f)) < 1e-6);
   CHECK(values_of(out[1]) == std::vector<float>{1, 0, 0});
 
   // All-zero base: the sum starts from zeros; .6·[0 1; 0 0] normalized is [0 1; 0 0].
-  out = h.run(*node, {h.map(m22(0, 0, 0, 0)), h.map(m22(0, 5, 0, 0))});
-  CHECK(max_difference(mat_of(out[0]), m22(0, 1, 0, 0)) < 1e-6);
+  out = h.run(*node, {h.map(weighted_m22(0, 0, 0, 0)), h.map(weighted_m22(0, 5, 0, 0))});
+  CHECK(max_difference(mat_of(out[0]), weighted_m22(0, 1, 0, 0)) < 1e-6);
   CHECK(values_of(out[1]) == std::vector<float>{0, 1, 0});
 }
 
 TEST_CASE("weighted_sum: the paper's weights, blend mode, resizing") {
   Harness h;
-  auto paper = h.make(kId, {{"names", "fine,coarse,sound"}});  // weights [0.6, 0.6, 0.3]
+  auto paper = h.make(kWeightedSumId, {{"names", "fine,coarse,sound"}});  // weights [0.6, 0.6, 0.3]
   // [1 0; 0 0] + .6·[0 1; 0 0] → max 1; + .6·[0 0; 1 0] → max 1; + .3·[0 0; 0 1] → max 1.
-  auto out = h.run(*paper, {h.map(m22(1, 0, 0, 0)), h.map(m22(0, 1, 0, 0)),
-                            h.map(m22(0, 0, 1, 0)), h.map(m22(0, 0, 0, 1))});
-  CHECK(max_difference(mat_of(out[0]), m22(1, 0.6f, 0.6f, 0.3f)) < 1e-6);
+  auto out = h.run(*paper, {h.map(weighted_m22(1, 0, 0, 0)), h.map(weighted_m22(0, 1, 0, 0)),
+                            h.map(weighted_m22(0, 0, 1, 0)), h.map(weighted_m22(0, 0, 0, 1))});
+  CHECK(max_difference(mat_of(out[0]), weighted_m22(1, 0.6f, 0.6f, 0.3f)) < 1e-6);
   CHECK(names_of(out[1]) == std::vector<std::string>{"base", "fine", "coarse", "sound"});
 
   // blend: .4·[1 0; 0 .5] + .6·[1 0; 0 0] = [1 0; 0 .2].
-  auto blend = h.make(kId, {{"weights", "[0.6]"}, {"combine", "blend"}});
-  out = h.run(*blend, {h.map(m22(1, 0, 0, 0.5f)), h.map(m22(1, 0, 0, 0))});
-  CHECK(max_difference(mat_of(out[0]), m22(1, 0, 0, 0.2f)) < 1e-6);
+  auto blend = h.make(kWeightedSumId, {{"weights", "[0.6]"}, {"combine", "blend"}});
+  out = h.run(*blend, {h.map(weighted_m22(1, 0, 0, 0.5f)), h.map(weighted_m22(1, 0, 0, 0))});
+  CHECK(max_difference(mat_of(out[0]), weighted_m22(1, 0, 0, 0.2f)) < 1e-6);
 
   // A 1x1 map is resized to the base's 2x2: [1 0; 0 .5] + .6 everywhere → /1.6.
-  auto one = h.make(kId, {{"weights", "[0.6]"}});
-  out = h.run(*one, {h.map(m22(1, 0, 0, 0.5f)), h.map(cv::Mat(1, 1, CV_32F, cv::Scalar(3)))});
-  CHECK(max_difference(mat_of(out[0]), m22(1, 0.375f, 0.375f, 0.6875f)) < 1e-6);
+  auto one = h.make(kWeightedSumId, {{"weights", "[0.6]"}});
+  out = h.run(*one, {h.map(weighted_m22(1, 0, 0, 0.5f)), h.map(cv::Mat(1, 1, CV_32F, cv::Scalar(3)))});
+  CHECK(max_difference(mat_of(out[0]), weighted_m22(1, 0.375f, 0.375f, 0.6875f)) < 1e-6);
 }
 
 TEST_CASE("weighted_sum: configuration mistakes are named") {
   Harness h;
-  auto node = h.make(kId, {{"weights", "[0.6, 0.6, 0.3]"}});
+  auto node = h.make(kWeightedSumId, {{"weights", "[0.6, 0.6, 0.3]"}});
   // A map on in3 without a weight is ignored, with one warning naming the port.
   for (int call = 0; call < 2; ++call) {
-    auto out = h.run(*node, {h.map(m22(1, 0, 0, 0)), PacketRef(), PacketRef(), PacketRef(),
-                             h.map(m22(0, 1, 0, 0))});
-    CHECK(max_difference(mat_of(out[0]), m22(1, 0, 0, 0)) < 1e-6);
+    auto out = h.run(*node, {h.map(weighted_m22(1, 0, 0, 0)), PacketRef(), PacketRef(), PacketRef(),
+                             h.map(weighted_m22(0, 1, 0, 0))});
+    CHECK(max_difference(mat_of(out[0]), weighted_m22(1, 0, 0, 0)) < 1e-6);
     CHECK(values_of(out[1]) == std::vector<float>{1, 0, 0, 0});
   }
   int warnings = 0;
@@ -84,16 +84,16 @@ TEST_CASE("weighted_sum: configuration mistakes are named") {
     warnings += line.find("input 'in3' has a packet but param 'weights' gives only 3") !=
                 std::string::npos;
   CHECK(warnings == 1);
-  CHECK(h.create_error(kId, {{"names", "fine,coarse"}}).find("gives 2 names for 3 weights") !=
+  CHECK(h.create_error(kWeightedSumId, {{"names", "fine,coarse"}}).find("gives 2 names for 3 weights") !=
         std::string::npos);
-  CHECK(h.create_error(kId, {{"weights", "[1.5]"}, {"combine", "blend"}})
+  CHECK(h.create_error(kWeightedSumId, {{"weights", "[1.5]"}, {"combine", "blend"}})
             .find("param 'weights': element 0") != std::string::npos);
-  CHECK(h.create_error(kId, {{"weights", "[1.5]"}}).empty());
+  CHECK(h.create_error(kWeightedSumId, {{"weights", "[1.5]"}}).empty());
 }
 
 TEST_CASE("weighted_sum: odd-sized random maps match the same steps done with OpenCV") {
   Harness h;
-  auto node = h.make(kId);  // weights 0.6, 0.6, 0.3
+  auto node = h.make(kWeightedSumId);  // weights 0.6, 0.6, 0.3
   for (const cv::Size size : {cv::Size(7, 3), cv::Size(1, 5), cv::Size(13, 9), cv::Size(64, 64)}) {
     CAPTURE(size);
     std::vector<cv::Mat> maps(4);

@@ -16,4 +16,4 @@ if(BUILD_TESTING)
   add_test(NAME laser COMMAND saccade_laser_tests)
 endif()
 
-saccade_unity_build(saccade_laser)
+saccade_unity_build(saccade_laser saccade_laser_tests)

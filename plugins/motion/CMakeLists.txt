@@ -18,3 +18,5 @@ if(BUILD_TESTING)
     add_test(NAME motion COMMAND saccade_motion_tests)
   endif()
 endif()
+
+saccade_unity_build(saccade_motion saccade_motion_tests)

@@ -66,7 +66,7 @@
 namespace saccade::motion {
 namespace {
 
-void set_name(const saccade_vector_t& v, uint32_t index, const char* name) {
+void set_blob_name(const saccade_vector_t& v, uint32_t index, const char* name) {
   if (v.names)
     std::strncpy(v.names + size_t(index) * SACCADE_NAME_SIZE, name, SACCADE_NAME_SIZE - 1);
 }
@@ -204,8 +204,8 @@ class CoarseBlobs : public Node {
     Output<saccade_vector_t> detected = ctx.alloc_vector("detected", 2, true);
     detected->data[0] = blobs > 0 ? 1.0f : 0.0f;
     detected->data[1] = float(blobs);
-    set_name(*detected, 0, "detected");
-    set_name(*detected, 1, "blobs");
+    set_blob_name(*detected, 0, "detected");
+    set_blob_name(*detected, 1, "blobs");
   }
 
  private:

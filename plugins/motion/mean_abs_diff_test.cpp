@@ -14,7 +14,7 @@
 using namespace saccade::test;
 
 namespace {
-const char* kId = "saccade.motion.mean_abs_diff";
+const char* kMeanAbsDiffId = "saccade.motion.mean_abs_diff";
 
 cv::Mat numpy_box_mean_abs_diff(const cv::Mat& a, const cv::Mat& b, int n) {
   cv::Mat fa, fb;
@@ -71,7 +71,7 @@ TEST_CASE("mean_abs_diff: a moving square equals numpy's box mean of |a - b|") {
   for (const auto& c : cases) {
     CAPTURE(c.kernel);
     CAPTURE(c.format);
-    auto node = h.make(kId, {{"kernel", std::to_string(c.kernel)}});
+    auto node = h.make(kMeanAbsDiffId, {{"kernel", std::to_string(c.kernel)}});
     const cv::Mat a = square_frame(10, 8, c.type), b = square_frame(14, 10, c.type);
     h.run(*node, h.image(a, c.format, 16));
     auto outs = h.run(*node, h.image(b, c.format, 16));
@@ -93,8 +93,8 @@ TEST_CASE("mean_abs_diff: the threshold decides detection") {
   // A one-pixel change of 49 levels gives a box mean of exactly 1 around it.
   cv::Mat a(20, 20, CV_8UC1, cv::Scalar(100)), b = a.clone();
   b.at<uint8_t>(10, 10) = 149;
-  auto low = h.make(kId, {{"threshold", "0.99"}});
-  auto high = h.make(kId, {{"threshold", "1.0"}});  // strict: max must exceed it
+  auto low = h.make(kMeanAbsDiffId, {{"threshold", "0.99"}});
+  auto high = h.make(kMeanAbsDiffId, {{"threshold", "1.0"}});  // strict: max must exceed it
   for (auto* node : {low.get(), high.get()}) {
     h.run(*node, h.image(a, SACCADE_PIXEL_GRAY8));
     auto outs = h.run(*node, h.image(b, SACCADE_PIXEL_GRAY8));
@@ -107,7 +107,7 @@ TEST_CASE("mean_abs_diff: the threshold decides detection") {
 
 TEST_CASE("mean_abs_diff: first frame, reset and size changes give a zero map") {
   Harness h;
-  auto node = h.make(kId);
+  auto node = h.make(kMeanAbsDiffId);
   const cv::Mat a = square_frame(10, 8), b = square_frame(20, 20);
   auto first = h.run(*node, h.image(b, SACCADE_PIXEL_GRAY8));
   REQUIRE(first.size() == 2);
@@ -140,7 +140,7 @@ TEST_CASE("mean_abs_diff: first frame, reset and size changes give a zero map") 
 TEST_CASE("mean_abs_diff: an even kernel is refused with the param's name") {
   Harness h;
   try {
-    h.make(kId, {{"kernel", "6"}});
+    h.make(kMeanAbsDiffId, {{"kernel", "6"}});
     FAIL("expected an error");
   } catch (const saccade::host::NodeError& e) {
     CHECK(std::string(e.what()).find("param 'kernel' = 6 must be odd") != std::string::npos);
@@ -149,7 +149,7 @@ TEST_CASE("mean_abs_diff: an even kernel is refused with the param's name") {
 
 TEST_CASE("mean_abs_diff: time per call (informative, not asserted)") {
   Harness h;
-  auto node = h.make(kId);
+  auto node = h.make(kMeanAbsDiffId);
   for (const cv::Size size : {cv::Size(64, 64), cv::Size(640, 480)}) {
     for (int type : {CV_8UC1, CV_32FC1}) {
       const int32_t format = type == CV_8UC1 ? SACCADE_PIXEL_GRAY8 : SACCADE_PIXEL_GRAY32F;

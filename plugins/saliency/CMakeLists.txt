@@ -29,4 +29,4 @@ if(BUILD_TESTING)
   endif()
 endif()
 
-saccade_unity_build(saccade_saliency)
+saccade_unity_build(saccade_saliency saccade_saliency_tests)

@@ -12,13 +12,13 @@
 using namespace saccade::test;
 
 namespace {
-const char* kId = "saccade.saliency.depth_bias";
+const char* kDepthBiasId = "saccade.saliency.depth_bias";
 const float kNaN = std::numeric_limits<float>::quiet_NaN();
 }  // namespace
 
 TEST_CASE("depth_bias: 4x4 -> 2x2 by hand, holes left out, beyond max_depth = 0") {
   Harness h;
-  auto node = h.make(kId, {{"size", "2"}, {"max_depth", "4"}, {"closing", "1"}});
+  auto node = h.make(kDepthBiasId, {{"size", "2"}, {"max_depth", "4"}, {"closing", "1"}});
   // Cells: top-left mean(1, 1, 1, 3) = 1.5 m -> 1 - 1.5/4 = 0.625; top-right only 2 m read
   // -> 0.5; bottom-left no reading -> 0; bottom-right mean(5, 7, 4, 4) = 5 m > 4 m -> 0.
   const cv::Mat mm = (cv::Mat_<uint16_t>(4, 4) << 1000, 1000, 2000, 0,  //
@@ -53,7 +53,7 @@ TEST_CASE("depth_bias: 4x4 -> 2x2 by hand, holes left out, beyond max_depth = 0"
 
 TEST_CASE("depth_bias: nearest subsampling picks one pixel per cell") {
   Harness h;
-  auto node = h.make(kId, {{"size", "2"}, {"max_depth", "4"}, {"closing", "1"},
+  auto node = h.make(kDepthBiasId, {{"size", "2"}, {"max_depth", "4"}, {"closing", "1"},
                            {"interpolation", "nearest"}});
   // OpenCV's nearest takes source pixel floor(x * 2): (0, 0), (2, 0), (0, 2), (2, 2).
   const cv::Mat mm = (cv::Mat_<uint16_t>(4, 4) << 1000, 9, 0, 9,  //
@@ -69,8 +69,8 @@ TEST_CASE("depth_bias: the 3x3 closing fills a one-pixel hole") {
   Harness h;
   cv::Mat m(8, 8, CV_32FC1, cv::Scalar(2.0));
   m.at<float>(3, 4) = kNaN;
-  auto open = h.make(kId, {{"size", "8"}, {"closing", "1"}});
-  auto closed = h.make(kId, {{"size", "8"}});
+  auto open = h.make(kDepthBiasId, {{"size", "8"}, {"closing", "1"}});
+  auto closed = h.make(kDepthBiasId, {{"size", "8"}});
   const cv::Mat holed = mat_of(h.run(*open, h.image(m, SACCADE_PIXEL_DEPTH32F))[0]);
   CHECK(holed.at<float>(3, 4) == 0.0f);
   CHECK(holed.at<float>(0, 0) == doctest::Approx(1.0 - 2.0 / 6.0));
@@ -91,7 +91,7 @@ TEST_CASE("depth_bias: the 3x3 closing fills a one-pixel hole") {
 
 TEST_CASE("depth_bias: 128x128 -> 64x64 equals 2x2 means of the readings") {
   Harness h;
-  auto node = h.make(kId, {{"closing", "1"}});
+  auto node = h.make(kDepthBiasId, {{"closing", "1"}});
   cv::Mat mm = random_mat(128, 128, CV_16UC1, 5);
   for (int y = 0; y < 128; ++y)
     for (int x = 0; x < 128; ++x) {
@@ -117,7 +117,7 @@ TEST_CASE("depth_bias: 128x128 -> 64x64 equals 2x2 means of the readings") {
 TEST_CASE("depth_bias: an even closing size is refused with the param's name") {
   Harness h;
   try {
-    h.make(kId, {{"closing", "2"}});
+    h.make(kDepthBiasId, {{"closing", "2"}});
     FAIL("expected an error");
   } catch (const saccade::host::NodeError& e) {
     CHECK(std::string(e.what()).find("param 'closing' = 2 must be odd") != std::string::npos);
@@ -127,7 +127,7 @@ TEST_CASE("depth_bias: an even closing size is refused with the param's name") {
 TEST_CASE("depth_bias: time per call (informative, not asserted)") {
   Harness h;
   for (const char* interpolation : {"area", "nearest"}) {
-    auto node = h.make(kId, {{"interpolation", interpolation}});
+    auto node = h.make(kDepthBiasId, {{"interpolation", interpolation}});
     for (const cv::Size size : {cv::Size(64, 64), cv::Size(640, 480)}) {
       PacketRef in = h.image(random_mat(size.height, size.width, CV_16UC1, 2),
                              SACCADE_PIXEL_DEPTH16);
@@ -140,7 +140,7 @@ TEST_CASE("depth_bias: time per call (informative, not asserted)") {
 
 TEST_CASE("depth_bias: without holes, area downsampling equals cv::resize INTER_AREA") {
   Harness h;
-  auto node = h.make(kId, {{"closing", "1"}, {"max_depth", "10"}});
+  auto node = h.make(kDepthBiasId, {{"closing", "1"}, {"max_depth", "10"}});
   // Fractional scales (480 -> 64 is 7.5, 100 -> 64 is 1.5625, 99 -> 64 is 1.546875): the
   // overlap weights must match OpenCV's. (When enlarging, OpenCV's INTER_AREA interpolates
   // bilinearly; the node takes the overlapped input pixels instead.)

@@ -16,7 +16,7 @@
 using namespace saccade::test;
 
 namespace {
-const char* kId = "saccade.saliency.gabor_orientation";
+const char* kGaborId = "saccade.saliency.gabor_orientation";
 const std::array<const char*, 4> kMaps = {"o0", "o45", "o90", "o135"};
 
 // The reference maps o0, o45, o90, o135 of `image` (CV_32FC1).
@@ -40,7 +40,7 @@ std::vector<cv::Mat> reference(const std::string& name, const cv::Mat& image,
   return maps;
 }
 
-cv::Mat smooth_scan(int rows, int cols, unsigned seed) {
+cv::Mat gabor_smooth_scan(int rows, int cols, unsigned seed) {
   cv::Mat total(rows, cols, CV_32FC1, cv::Scalar(0));
   for (double sigma : {1.5, 6.0, 20.0}) {
     cv::Mat blurred;
@@ -54,7 +54,7 @@ cv::Mat smooth_scan(int rows, int cols, unsigned seed) {
 
 TEST_CASE("gabor_orientation: equals the numpy/scipy reference (defaults, energy, params)") {
   Harness h;
-  const cv::Mat scan = smooth_scan(211, 361, 5);
+  const cv::Mat scan = gabor_smooth_scan(211, 361, 5);
   struct Case {
     std::map<std::string, std::string> params;
     std::string args;  // SCALES WAVELENGTH SIGMA ASPECT SIZE RESPONSE (aspect 1: circular)
@@ -70,7 +70,7 @@ TEST_CASE("gabor_orientation: equals the numpy/scipy reference (defaults, energy
   int index = 0;
   for (const Case& c : cases) {
     CAPTURE(c.args);
-    auto node = h.make(kId, c.params);
+    auto node = h.make(kGaborId, c.params);
     const auto out = h.run(*node, h.image(scan, SACCADE_PIXEL_GRAY32F, 16));
     REQUIRE(out.size() == 4);
     const auto expected = reference("gabor_" + std::to_string(index++), scan, c.args, c.size);
@@ -89,7 +89,7 @@ TEST_CASE("gabor_orientation: equals the numpy/scipy reference (defaults, energy
 
 TEST_CASE("gabor_orientation: a bar at each orientation answers most in its own map") {
   Harness h;
-  auto node = h.make(kId);
+  auto node = h.make(kGaborId);
   // A bar 12 px wide (3 px at scale 2, half the default wavelength) and 160 px long through
   // the centre of a 256 x 256 gray image, at angle a counter-clockwise from horizontal on
   // screen (rows run down, hence the minus on y).
@@ -138,7 +138,7 @@ TEST_CASE("gabor_orientation: uniform images give 0 in every map; sizes; 1 x 1")
   for (const char* response : {"even", "energy"}) {
     const std::string response_name = response;
     CAPTURE(response_name);
-    auto node = h.make(kId, {{"response", response}});
+    auto node = h.make(kGaborId, {{"response", response}});
     const auto out = h.run(*node, h.image(cv::Mat(100, 150, CV_8UC1, cv::Scalar(200)),
                                           SACCADE_PIXEL_GRAY8));
     for (const PacketRef& p : out) {
@@ -150,7 +150,7 @@ TEST_CASE("gabor_orientation: uniform images give 0 in every map; sizes; 1 x 1")
       CHECK(peak < 1e-6);
     }
   }
-  auto node = h.make(kId);
+  auto node = h.make(kGaborId);
   const auto one = h.run(*node, h.image(cv::Mat(1, 1, CV_32FC1, cv::Scalar(0.7)),
                                         SACCADE_PIXEL_GRAY32F));
   for (const PacketRef& p : one) CHECK(std::abs(mat_of(p).at<float>(0, 0)) < 1e-6);
@@ -158,16 +158,16 @@ TEST_CASE("gabor_orientation: uniform images give 0 in every map; sizes; 1 x 1")
 
 TEST_CASE("gabor_orientation: an even kernel_size or a bad scale list is refused") {
   Harness h;
-  CHECK(contains(h.create_error(kId, {{"kernel_size", "10"}}), "'kernel_size' = 10 must be odd"));
-  CHECK(contains(h.create_error(kId, {{"scales", "[2, 2]"}}), "lists 2 twice"));
+  CHECK(contains(h.create_error(kGaborId, {{"kernel_size", "10"}}), "'kernel_size' = 10 must be odd"));
+  CHECK(contains(h.create_error(kGaborId, {{"scales", "[2, 2]"}}), "lists 2 twice"));
 }
 
 TEST_CASE("gabor_orientation: time per call (informative, not asserted)") {
   Harness h;
   for (const char* response : {"even", "energy"}) {
-    auto node = h.make(kId, {{"response", response}});
+    auto node = h.make(kGaborId, {{"response", response}});
     for (const cv::Size size : {cv::Size(361, 211), cv::Size(721, 420)}) {
-      PacketRef in = h.image(smooth_scan(size.height, size.width, 2), SACCADE_PIXEL_GRAY32F);
+      PacketRef in = h.image(gabor_smooth_scan(size.height, size.width, 2), SACCADE_PIXEL_GRAY32F);
       const double us = cpu_us_per_call([&](int) { h.run(*node, in); });
       MESSAGE("GRAY32F " << size.width << "x" << size.height << ", " << std::string(response)
                          << ": " << us << " us per call");

@@ -20,7 +20,7 @@
 using namespace saccade::test;
 
 namespace {
-const char* kId = "saccade.saliency.spectral_residual";
+const char* kSpectralResidualId = "saccade.saliency.spectral_residual";
 const std::string kScene = std::string(SACCADE_SOURCE_DIR) + "/configs/data/scene.png";
 const char* kVideo = "/usr/share/doc/opencv-doc/examples/data/vtest.avi";
 
@@ -82,7 +82,7 @@ TEST_CASE("spectral_residual: equals the numpy reference on a 64x64 input") {
   for (const auto& c : cases) {
     const std::string name = c.name;
     CAPTURE(name);
-    auto node = h.make(kId, {{"mean_size", std::to_string(c.mean_size)},
+    auto node = h.make(kSpectralResidualId, {{"mean_size", std::to_string(c.mean_size)},
                              {"blur_size", std::to_string(c.blur_size)}});
     const cv::Mat map = mat_of(h.run(*node, h.image(c.gray, SACCADE_PIXEL_GRAY32F, 16))[0]);
     const cv::Mat ref = numpy_reference(c.gray, c.mean_size, c.blur_size);
@@ -105,7 +105,7 @@ cv::Mat opencv_saliency64(const cv::Mat& bgr) {
 }
 
 void compare_with_opencv(Harness& h, const cv::Mat& bgr, const char* name) {
-  auto node = h.make(kId);
+  auto node = h.make(kSpectralResidualId);
   const cv::Mat map = mat_of(h.run(*node, h.image(bgr, SACCADE_PIXEL_BGR8))[0]);
   REQUIRE(map.size() == cv::Size(64, 64));
   const double r = correlation(map, opencv_saliency64(bgr));
@@ -139,7 +139,7 @@ TEST_CASE("spectral_residual: correlates with OpenCV contrib's spectral residual
 
 TEST_CASE("spectral_residual: a flat image gives an all-zero map") {
   Harness h;
-  auto node = h.make(kId);
+  auto node = h.make(kSpectralResidualId);
   const cv::Mat flat(80, 100, CV_8UC1, cv::Scalar(128));
   PacketRef out = h.run(*node, h.image(flat, SACCADE_PIXEL_GRAY8))[0];
   CHECK(out.image()->format == SACCADE_PIXEL_GRAY32F);
@@ -150,7 +150,7 @@ TEST_CASE("spectral_residual: a flat image gives an all-zero map") {
   for (int y = 0; y < 64; ++y)
     for (int x = 0; x < 64; ++x) nearly.at<float>(y, x) += ((x + y) % 2 ? 0.005f : -0.005f);
   CHECK(cv::countNonZero(mat_of(h.run(*node, h.image(nearly, SACCADE_PIXEL_GRAY32F))[0])) == 0);
-  auto sensitive = h.make(kId, {{"flat_epsilon", "0.001"}});
+  auto sensitive = h.make(kSpectralResidualId, {{"flat_epsilon", "0.001"}});
   double max = 0;
   cv::minMaxLoc(mat_of(h.run(*sensitive, h.image(nearly, SACCADE_PIXEL_GRAY32F))[0]), nullptr,
                 &max);
@@ -164,7 +164,7 @@ TEST_CASE("spectral_residual: a flat image gives an all-zero map") {
 
 TEST_CASE("spectral_residual: a bright square on a uniform background is the salient spot") {
   Harness h;
-  auto node = h.make(kId);
+  auto node = h.make(kSpectralResidualId);
   const cv::Rect squares[] = {{30, 20, 13, 13}, {5, 40, 9, 9}, {44, 6, 15, 11}};
   for (const cv::Rect& sq : squares) {
     CAPTURE(sq);
@@ -186,9 +186,9 @@ TEST_CASE("spectral_residual: output size, range and normalization modes") {
   Harness h;
   const cv::Mat bgr = cv::imread(kScene, cv::IMREAD_COLOR);
   REQUIRE(!bgr.empty());
-  auto minmax = h.make(kId, {{"size", "32"}});
-  auto by_max = h.make(kId, {{"size", "32"}, {"normalize", "max"}});
-  auto area = h.make(kId, {{"size", "32"}, {"interpolation", "area"}});
+  auto minmax = h.make(kSpectralResidualId, {{"size", "32"}});
+  auto by_max = h.make(kSpectralResidualId, {{"size", "32"}, {"normalize", "max"}});
+  auto area = h.make(kSpectralResidualId, {{"size", "32"}, {"interpolation", "area"}});
   for (auto* node : {minmax.get(), by_max.get(), area.get()}) {
     const cv::Mat map = mat_of(h.run(*node, h.image(bgr, SACCADE_PIXEL_BGR8, 8))[0]);
     REQUIRE(map.size() == cv::Size(32, 32));
@@ -212,7 +212,7 @@ TEST_CASE("spectral_residual: even filter sizes are refused with the param's nam
   Harness h;
   for (const char* param : {"mean_size", "blur_size"}) {
     try {
-      h.make(kId, {{param, "4"}});
+      h.make(kSpectralResidualId, {{param, "4"}});
       FAIL("expected an error for " << param);
     } catch (const saccade::host::NodeError& e) {
       CHECK(std::string(e.what()).find(std::string("param '") + param + "' = 4 must be odd") !=
@@ -223,7 +223,7 @@ TEST_CASE("spectral_residual: even filter sizes are refused with the param's nam
 
 TEST_CASE("spectral_residual: time per call (informative, not asserted)") {
   Harness h;
-  auto node = h.make(kId);
+  auto node = h.make(kSpectralResidualId);
   cv::Mat vga;
   cv::resize(cv::imread(kScene, cv::IMREAD_GRAYSCALE), vga, cv::Size(640, 480));
   cv::Mat small;

@@ -19,3 +19,5 @@ if(BUILD_TESTING)
   add_test(NAME stereo COMMAND saccade_stereo_tests)
   set_tests_properties(stereo PROPERTIES TIMEOUT 600)
 endif()
+
+saccade_unity_build(saccade_stereo saccade_stereo_tests)

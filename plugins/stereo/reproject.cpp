@@ -50,7 +50,7 @@
 namespace saccade::stereo {
 namespace {
 
-constexpr const char* kNode = "saccade.stereo.reproject";
+constexpr const char* kReprojectNode = "saccade.stereo.reproject";
 constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
 const char* const kCameraNames[] = {"fx",  "fy",  "cx",  "cy",  "width", "height",
@@ -62,21 +62,21 @@ cv::Matx44d read_q(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec))
     throw Error(SACCADE_ERROR_IO,
-                std::string(kNode) + ": param 'calibration' = '" + path + "': no such file");
+                std::string(kReprojectNode) + ": param 'calibration' = '" + path + "': no such file");
   cv::FileStorage fs;
   try {
     fs.open(path, cv::FileStorage::READ);
   } catch (const cv::Exception& e) {
-    throw Error(SACCADE_ERROR_IO, std::string(kNode) + ": param 'calibration' = '" + path +
+    throw Error(SACCADE_ERROR_IO, std::string(kReprojectNode) + ": param 'calibration' = '" + path +
                                       "': not an OpenCV YAML/XML file (" + e.what() + ")");
   }
   if (!fs.isOpened())
     throw Error(SACCADE_ERROR_IO,
-                std::string(kNode) + ": param 'calibration' = '" + path + "': cannot open it");
+                std::string(kReprojectNode) + ": param 'calibration' = '" + path + "': cannot open it");
   cv::Mat q;
   fs["Q"] >> q;
   if (q.rows != 4 || q.cols != 4)
-    throw Error(SACCADE_ERROR_IO, std::string(kNode) + ": param 'calibration' = '" + path +
+    throw Error(SACCADE_ERROR_IO, std::string(kReprojectNode) + ": param 'calibration' = '" + path +
                                       "': no 4x4 matrix 'Q' (the disparity-to-depth matrix "
                                       "cv::stereoRectify returns)");
   q.convertTo(q, CV_64F);
@@ -84,7 +84,7 @@ cv::Matx44d read_q(const std::string& path) {
   for (int r = 0; r < 4; ++r)
     for (int c = 0; c < 4; ++c) m(r, c) = q.at<double>(r, c);
   if (!(std::isfinite(m(2, 3)) && m(2, 3) > 0 && std::isfinite(m(3, 2)) && m(3, 2) != 0))
-    throw Error(SACCADE_ERROR_IO, std::string(kNode) + ": param 'calibration' = '" + path +
+    throw Error(SACCADE_ERROR_IO, std::string(kReprojectNode) + ": param 'calibration' = '" + path +
                                       "': its Q has no positive focal length Q[2][3] or no "
                                       "baseline term Q[3][2]");
   return m;
@@ -93,7 +93,7 @@ cv::Matx44d read_q(const std::string& path) {
 class Reproject : public Node {
  public:
   static Description describe() {
-    return Description(kNode)
+    return Description(kReprojectNode)
         .name("Disparity to robot-frame points")
         .version("1.0.0")
         .summary("Organized 3D points of a disparity image in the robot frame (camera height, "
@@ -168,7 +168,7 @@ class Reproject : public Node {
     offset_x_ = offset.at(0);
     offset_y_ = offset.at(1);
     if (frame_id_.size() >= SACCADE_FRAME_ID_SIZE)
-      throw std::invalid_argument(std::string(kNode) + ": param 'frame_id' = \"" + frame_id_ +
+      throw std::invalid_argument(std::string(kReprojectNode) + ": param 'frame_id' = \"" + frame_id_ +
                                   "\": at most " + std::to_string(SACCADE_FRAME_ID_SIZE - 1) +
                                   " characters");
     const std::string calibration = p.get_path("calibration");
@@ -179,7 +179,7 @@ class Reproject : public Node {
       focal_ = p.get_float("focal_length");
       const auto pp = p.get_list("principal_point");
       if (pp.size() == 1)
-        throw std::invalid_argument(std::string(kNode) +
+        throw std::invalid_argument(std::string(kReprojectNode) +
                                     ": param 'principal_point' has 1 value: give cx and cy, or "
                                     "none to use the disparity image's intrinsics");
       if (pp.size() == 2) {
@@ -250,7 +250,7 @@ class Reproject : public Node {
     if (f <= 0.0 || !have_pp_) {
       if (!disparity.has_intrinsics())
         throw Error(SACCADE_ERROR_BAD_INPUT,
-                    std::string(kNode) + ": input 'disparity' has no intrinsics: give param "
+                    std::string(kReprojectNode) + ": input 'disparity' has no intrinsics: give param "
                                          "'calibration', or 'focal_length' and "
                                          "'principal_point'");
       const saccade_intrinsics_t& k = disparity.intrinsics();
@@ -259,7 +259,7 @@ class Reproject : public Node {
     }
     if (!(f > 0.0) || !std::isfinite(f) || !std::isfinite(cx) || !std::isfinite(cy))
       throw Error(SACCADE_ERROR_BAD_INPUT,
-                  std::string(kNode) + ": input 'disparity': focal length " + std::to_string(f) +
+                  std::string(kReprojectNode) + ": input 'disparity': focal length " + std::to_string(f) +
                       " px must be positive and the principal point finite");
     return cv::Matx44d(1, 0, 0, -cx, 0, 1, 0, -cy, 0, 0, 0, f, 0, 0, 1.0 / baseline_, 0);
   }
@@ -282,7 +282,7 @@ class Reproject : public Node {
       }
       if (!std::isfinite(state_pan) || !std::isfinite(state_tilt))
         throw Error(SACCADE_ERROR_BAD_INPUT,
-                    std::string(kNode) + ": input 'pan_tilt': expected a vector named 'pan' "
+                    std::string(kReprojectNode) + ": input 'pan_tilt': expected a vector named 'pan' "
                                          "and 'tilt' (deg) or [pan, tilt], finite; got " +
                         std::to_string(s.count) + " values" + (s.names ? " with names" : ""));
       pan += state_pan;

@@ -17,7 +17,7 @@ using namespace saccade::test;
 
 namespace {
 
-constexpr const char* kId = "saccade.stereo.reproject";
+constexpr const char* kReprojectId = "saccade.stereo.reproject";
 
 cv::Vec3f point_at(const PacketRef& p, uint32_t u, uint32_t v) {
   const saccade_points_t& pts = *p.points();
@@ -60,7 +60,7 @@ TEST_CASE("reproject: equals cv::reprojectImageTo3D with Q from cv::stereoRectif
   }
   cv::Mat disparity = random_mat(size.height, size.width, CV_32FC1, 3) * 40.0f;
   disparity.setTo(0.0f, disparity < 2.0f);  // some pixels without disparity
-  auto node = h.make(kId, {{"calibration", (dir / "stereo.yml").string()}, {"height", "0"},
+  auto node = h.make(kReprojectId, {{"calibration", (dir / "stereo.yml").string()}, {"height", "0"},
                            {"origin", "left"}, {"max_depth", "1000"}});
   const auto out = h.run(*node, h.map(disparity));
   cv::Mat xyz;
@@ -92,7 +92,7 @@ TEST_CASE("reproject: height, tilt, offset, pan-tilt state and origin, by hand")
   const auto in = disparity_packet(h, d, 200.0, 100.0, 50.0);
 
   SUBCASE("looking 30 degrees down from 1.2 m") {
-    auto node = h.make(kId, {{"baseline", "0.1"}, {"height", "1.2"}, {"tilt", "-30"},
+    auto node = h.make(kReprojectId, {{"baseline", "0.1"}, {"height", "1.2"}, {"tilt", "-30"},
                              {"offset", "[0.5, 0]"}, {"origin", "left"}});
     const auto out = h.run(*node, in);
     const cv::Vec3f centre = point_at(out[0], 100, 50), right = point_at(out[0], 150, 50);
@@ -115,7 +115,7 @@ TEST_CASE("reproject: height, tilt, offset, pan-tilt state and origin, by hand")
   }
 
   SUBCASE("the pan-tilt state adds to the params; the midpoint origin shifts by B/2") {
-    auto node = h.make(kId, {{"baseline", "0.1"}, {"height", "1.2"}, {"tilt", "-20"},
+    auto node = h.make(kReprojectId, {{"baseline", "0.1"}, {"height", "1.2"}, {"tilt", "-20"},
                              {"offset", "[0.5, 0]"}});
     PacketRef state = h.packets->vector(1, 5, true);
     const char* names[] = {"pan", "tilt", "pan_speed", "tilt_speed", "moving"};
@@ -141,7 +141,7 @@ TEST_CASE("reproject: height, tilt, offset, pan-tilt state and origin, by hand")
     cv::Mat d2 = d.clone();
     d2.at<float>(0, 0) = 0.0f;
     d2.at<float>(0, 1) = 0.5f;  // Z = 40 m > max_depth 15 m
-    auto node = h.make(kId, {{"baseline", "0.1"}});
+    auto node = h.make(kReprojectId, {{"baseline", "0.1"}});
     const auto out = h.run(*node, disparity_packet(h, d2, 200.0, 100.0, 50.0));
     CHECK(std::isnan(point_at(out[0], 0, 0)[0]));
     CHECK(std::isnan(point_at(out[0], 1, 0)[2]));
@@ -151,14 +151,14 @@ TEST_CASE("reproject: height, tilt, offset, pan-tilt state and origin, by hand")
 
 TEST_CASE("reproject: refusals name what is wrong") {
   Harness h;
-  CHECK(contains(h.create_error(kId, {{"calibration", "/nonexistent/stereo.yml"}}),
+  CHECK(contains(h.create_error(kReprojectId, {{"calibration", "/nonexistent/stereo.yml"}}),
                  "param 'calibration' = '/nonexistent/stereo.yml'"));
   const fs::path dir = scratch_dir("reproject_bad");
   write_text(dir / "noq.yml", "%YAML:1.0\n---\nM1: 3\n");
-  CHECK(contains(h.create_error(kId, {{"calibration", (dir / "noq.yml").string()}}),
+  CHECK(contains(h.create_error(kReprojectId, {{"calibration", (dir / "noq.yml").string()}}),
                  "no 4x4 matrix 'Q'"));
-  CHECK(contains(h.create_error(kId, {{"principal_point", "[3]"}}), "'principal_point' has 1"));
-  auto node = h.make(kId);
+  CHECK(contains(h.create_error(kReprojectId, {{"principal_point", "[3]"}}), "'principal_point' has 1"));
+  auto node = h.make(kReprojectId);
   CHECK(contains(error_of(h, *node, {h.map(cv::Mat(4, 4, CV_32FC1, cv::Scalar(1)))}),
                  "input 'disparity' has no intrinsics"));
 }
@@ -188,7 +188,7 @@ TEST_CASE("reproject: the stereo front end on the rendered approach scene vs its
   render_camera(world, right, CameraNoise{}, 12, r);
 
   auto disparity = h.make("saccade.stereo.disparity");
-  auto reproject = h.make(kId, {{"height", "1.2"}, {"offset", "[0.1, 0]"}});
+  auto reproject = h.make(kReprojectId, {{"height", "1.2"}, {"offset", "[0.1, 0]"}});
   auto left_packet = h.image(l.color, SACCADE_PIXEL_BGR8);
   left_packet.image()->has_intrinsics = 1;
   left_packet.image()->intrinsics = {left.fx, left.fy, left.cx, left.cy};
