@@ -22,7 +22,8 @@ def read(path):
 
 
 def main(folder):
-    truth = {r["timestamp_ns"]: json.loads(r["text"])["room"] for r in read(folder + "/truth.jsonl")}
+    truth = {r["timestamp_ns"]: json.loads(r["text"])["room"]
+             for r in read(folder + "/truth.jsonl")}
     labels = {r["timestamp_ns"]: r["text"] for r in read(folder + "/labels.jsonl")}
     for name, begin, end in SPANS:
         per_room = collections.defaultdict(lambda: [0, 0])

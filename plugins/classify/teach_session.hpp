@@ -122,8 +122,8 @@ class TeachSession {
     if (width_ == 0) width_ = width;
     if (width != width_)
       throw Error(SACCADE_ERROR_BAD_INPUT,
-                  "input 'features': " + std::to_string(width) + " values, the first taught row had " +
-                      std::to_string(width_));
+                  "input 'features': " + std::to_string(width) +
+                      " values, the first taught row had " + std::to_string(width_));
     for (uint32_t j = 0; j < width; ++j)
       if (!std::isfinite(row[j]))
         throw Error(SACCADE_ERROR_BAD_INPUT,

@@ -96,7 +96,8 @@ std::optional<double> time_prefix(const std::string& line, std::string& rest) {
     k = e;
   }
   if (k != word.size()) return std::nullopt;
-  const size_t text_at = end == std::string::npos ? std::string::npos : line.find_first_not_of(" \t", end);
+  const size_t text_at =
+      end == std::string::npos ? std::string::npos : line.find_first_not_of(" \t", end);
   rest = text_at == std::string::npos ? "" : line.substr(text_at);
   return std::strtod(word.c_str(), nullptr);
 }
@@ -235,7 +236,8 @@ class TextSource : public Node {
       try {
         if (parse_line(raw, stamps_, false, previous, line)) lines_.push_back(std::move(line));
       } catch (const std::runtime_error& e) {
-        throw Error(SACCADE_ERROR_BAD_INPUT, path_ + ":" + std::to_string(number) + ": " + e.what());
+        throw Error(SACCADE_ERROR_BAD_INPUT,
+                    path_ + ":" + std::to_string(number) + ": " + e.what());
       }
     }
   }
@@ -258,7 +260,8 @@ class TextSource : public Node {
       ::unlink(path_.c_str());  // a socket left behind by an earlier run
     }
     listener_ = ::socket(AF_UNIX, SOCK_STREAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
-    if (listener_ < 0 || ::bind(listener_, reinterpret_cast<sockaddr*>(&address), sizeof address) != 0 ||
+    if (listener_ < 0 ||
+        ::bind(listener_, reinterpret_cast<sockaddr*>(&address), sizeof address) != 0 ||
         ::listen(listener_, 8) != 0) {
       const std::string why = std::strerror(errno);
       if (listener_ >= 0) ::close(listener_);

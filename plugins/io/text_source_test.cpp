@@ -93,7 +93,8 @@ TEST_CASE("text_source: unclocked, a file gives one packet per time, then the en
   CHECK(packets[3]->timestamp_ns == 25'250'000'000);
 
   // timestamps: none keeps the numbers as text, all due at 0.
-  auto plain = h.make(kTextSourceId, {{"path", (dir / "tour.txt").string()}, {"timestamps", "none"}});
+  auto plain =
+      h.make(kTextSourceId, {{"path", (dir / "tour.txt").string()}, {"timestamps", "none"}});
   auto all = h.drain(*plain);
   REQUIRE(all.size() == 1);
   CHECK(text_of(all[0]) ==
@@ -122,10 +123,12 @@ TEST_CASE("text_source: bad lines and params are refused with file:line and the 
   CHECK(contains(h.create_error(kTextSourceId, {{"path", file}, {"timestamps", "required"}}),
                  "bad.txt:2: no time: a line must start with its time in seconds"));
   write_text(dir / "bad.txt", "1 a\n7\n");
-  CHECK(contains(h.create_error(kTextSourceId, {{"path", file}}), "bad.txt:2: a time without text"));
+  CHECK(contains(h.create_error(kTextSourceId, {{"path", file}}),
+                 "bad.txt:2: a time without text"));
   CHECK(contains(h.create_error(kTextSourceId, {{"path", (dir / "none.txt").string()}}),
                  "none.txt': no such file"));
-  CHECK(contains(h.create_error(kTextSourceId, {}), "param 'path': source 'file' needs a text file"));
+  CHECK(contains(h.create_error(kTextSourceId, {}),
+                 "param 'path': source 'file' needs a text file"));
   CHECK(contains(h.create_error(kTextSourceId, {{"source", "socket"}, {"path", file}}),
                  "bad.txt' exists and is not a socket"));
 }
