@@ -1,7 +1,7 @@
 // Tests of the gist features and of saccade.features.gist through the plugin ABI: all 1196
 // features of several images against gist_reference.py (explicit kernels with cv2.filter2D,
 // numpy means; run by /usr/bin/python3), hand-computed values (a flat image, a horizontal step,
-// one corner), the model's selection equal to the matching subset of the full vector, and the
+// one corner), the pixel formats, the model's selection equal to the matching subset of the full vector, and the
 // errors.
 #include "gist_features.hpp"
 
@@ -176,6 +176,23 @@ TEST_CASE("gist: hand-computed values") {
   CHECK(at(q, 12, 0, 0) == doctest::Approx(6.25 / 4 / 19200));
   CHECK(at(q, 12, 0, 1) == doctest::Approx(2.125 * 2.125 / 16 / 19200));
   CHECK(at(q, 12, 14, 0) == doctest::Approx(0.0));  // 4x4 top-left cell: far from the corner
+}
+
+TEST_CASE("gist: GRAY16 and RGB8 give the features of the same intensities as GRAY8 and BGR8") {
+  Harness h;
+  auto node = h.make(kGistId);
+  cv::Mat bgr = random_mat(120, 160, CV_8UC3, 31), rgb, gray8, gray16;
+  cv::GaussianBlur(bgr, bgr, cv::Size(3, 3), 1.0);
+  cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);
+  cv::cvtColor(bgr, gray8, cv::COLOR_BGR2GRAY);
+  gray8.convertTo(gray16, CV_16U, 257);  // v / 255 == 257 v / 65535
+  const auto from_bgr = values_of(h.run(*node, h.image(bgr, SACCADE_PIXEL_BGR8))[0]);
+  const auto from_rgb = values_of(h.run(*node, h.image(rgb, SACCADE_PIXEL_RGB8))[0]);
+  const auto from_gray8 = values_of(h.run(*node, h.image(gray8, SACCADE_PIXEL_GRAY8))[0]);
+  const auto from_gray16 = values_of(h.run(*node, h.image(gray16, SACCADE_PIXEL_GRAY16))[0]);
+  CHECK(from_bgr == from_rgb);
+  CHECK(from_bgr == from_gray8);
+  CHECK(worst_relative(from_gray16, from_gray8, 1e-12) < 1e-5);
 }
 
 TEST_CASE("gist: a model's selection is the matching subset of all features") {
