@@ -21,10 +21,12 @@ def read(path):
         return [json.loads(line) for line in f if line.strip()]
 
 
-def main(folder):
+def score(folder):
+    """Per span (name, {room: [correct, frames]})."""
     truth = {r["timestamp_ns"]: json.loads(r["text"])["room"]
              for r in read(folder + "/truth.jsonl")}
     labels = {r["timestamp_ns"]: r["text"] for r in read(folder + "/labels.jsonl")}
+    spans = []
     for name, begin, end in SPANS:
         per_room = collections.defaultdict(lambda: [0, 0])
         for t, label in sorted(labels.items()):
@@ -34,6 +36,12 @@ def main(folder):
                 continue
             per_room[room][0] += label == room
             per_room[room][1] += 1
+        spans.append((name, dict(per_room)))
+    return spans
+
+
+def main(folder):
+    for name, per_room in score(folder):
         right = sum(c for c, _ in per_room.values())
         total = sum(n for _, n in per_room.values())
         print(f"{name}: {right}/{total} = {right / max(total, 1):.3f}")

@@ -157,3 +157,15 @@ if(TARGET saccade AND TARGET saccade_drivers AND TARGET saccade_stereo AND TARGE
                    ${CMAKE_CURRENT_BINARY_DIR}/aguirre_fig4)
   set_tests_properties(systems.aguirre_fig4 PROPERTIES TIMEOUT 600 LABELS systems)
 endif()
+
+# System 4, interactive training: configs/examples/teach_places.yaml end to end (rooms named by
+# timed utterances, two retrains): the saved model holds the four rooms, and the frames after
+# each retrain are recognized against the truth room (at least 0.6 and 0.7; measured 0.68, 0.81).
+if(TARGET saccade AND TARGET saccade_drivers AND TARGET saccade_io AND TARGET saccade_features
+   AND TARGET saccade_classify)
+  add_test(NAME systems.teach_places_run
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/teach_places_run_test.py
+                   $<TARGET_FILE:saccade> ${CMAKE_SOURCE_DIR}/configs/examples/teach_places.yaml
+                   ${CMAKE_CURRENT_BINARY_DIR}/teach_places_run)
+  set_tests_properties(systems.teach_places_run PROPERTIES TIMEOUT 300 LABELS systems)
+endif()
