@@ -38,7 +38,8 @@ std::vector<uint32_t> read_adaboost_used(const std::string& path, size_t set_siz
       std::vector<uint32_t> v;
       for (uint64_t k = 0; k < n; ++k) {
         int64_t i = -1;
-        if (!(s >> i) || i < 0 || uint64_t(i) >= set_size || (!v.empty() && uint32_t(i) <= v.back()))
+        if (!(s >> i) || i < 0 || uint64_t(i) >= set_size ||
+            (!v.empty() && uint32_t(i) <= v.back()))
           throw Error(SACCADE_ERROR_BAD_INPUT,
                       where + ": 'used' needs " + std::to_string(n) +
                           " ascending feature indices below " + std::to_string(set_size));

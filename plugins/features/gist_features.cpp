@@ -199,7 +199,8 @@ int GistExtractor::channels_needed() const {
 
 double GistExtractor::work_fraction() const {
   double work = 0;
-  for (const Atom& a : atoms_) work += double(std::popcount(a.channels)) * (a.x1 - a.x0) * (a.y1 - a.y0);
+  for (const Atom& a : atoms_)
+    work += double(std::popcount(a.channels)) * (a.x1 - a.x0) * (a.y1 - a.y0);
   return work / (double(kGistChannels) * size_.area());
 }
 

@@ -1,8 +1,8 @@
 // Tests of the gist features and of saccade.features.gist through the plugin ABI: all 1196
 // features of several images against gist_reference.py (explicit kernels with cv2.filter2D,
 // numpy means; run by /usr/bin/python3), hand-computed values (a flat image, a horizontal step,
-// one corner), the pixel formats, the model's selection equal to the matching subset of the full vector, and the
-// errors.
+// one corner), the pixel formats, the model's selection equal to the matching subset of the
+// full vector, and the errors.
 #include "gist_features.hpp"
 
 #include <saccade/test/harness.hpp>
@@ -131,7 +131,9 @@ TEST_CASE("gist: all 1196 features equal the filter2D/numpy reference") {
 TEST_CASE("gist: hand-computed values") {
   Harness h;
   auto node = h.make(kGistId, {{"names", "true"}});
-  auto at = [](const std::vector<float>& v, int c, int p, int m) { return double(v[gist_index(c, p, m)]); };
+  auto at = [](const std::vector<float>& v, int c, int p, int m) {
+    return double(v[gist_index(c, p, m)]);
+  };
 
   // Flat gray 102 = 0.4: intensity energy 0.4², kurtosis 0.4⁴ on every patch, filters 0.
   const auto flat = values_of(h.run(*node, h.image(cv::Mat(240, 320, CV_8UC1, cv::Scalar(102)),
@@ -221,8 +223,8 @@ TEST_CASE("gist: a model's selection is the matching subset of all features") {
   CHECK(nu[3] == "edge5_45 g3 r1c0 e4");
 
   // A selection only needing few patches computes on their pixels alone.
-  saccade::features::GistExtractor few(cv::Size(160, 120),
-                                       {uint32_t(gist_index(1, 14, 0)), uint32_t(gist_index(1, 14, 1))});
+  saccade::features::GistExtractor few(
+      cv::Size(160, 120), {uint32_t(gist_index(1, 14, 0)), uint32_t(gist_index(1, 14, 1))});
   CHECK(few.channels_needed() == 1);
   CHECK(few.work_fraction() == doctest::Approx(1.0 / 16 / 13));
   saccade::features::GistExtractor whole(cv::Size(160, 120), {0, 1195});

@@ -58,7 +58,8 @@ class Node {
     instance_->start();
     inputs_.assign(input_ports, {});
   }
-  // Runs the node on `in` (its first input; the others, optional, stay unconnected); its first output stays valid until the next call.
+  // Runs the node on `in` (its first input; the others, optional, stay unconnected); its first
+  // output stays valid until the next call.
   const host::PacketRef& run(const host::PacketRef& in) {
     inputs_[0].assign(1, in);
     instance_->process_into(inputs_, 0, outputs_);
@@ -96,7 +97,8 @@ struct Setup {
     std::vector<uint32_t> used(order_.begin(), order_.end());
     std::sort(used.begin(), used.end());
     const saccade::features::GistExtractor plan(cv::Size(160, 120), used);
-    benchmark::AddCustomContext("model_channels", std::to_string(plan.channels_needed()) + " of 13");
+    benchmark::AddCustomContext("model_channels",
+                                std::to_string(plan.channels_needed()) + " of 13");
     benchmark::AddCustomContext("model_work_fraction", std::to_string(plan.work_fraction()));
   }
 
