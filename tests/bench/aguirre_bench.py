@@ -290,6 +290,13 @@ def main():
                 if fps:
                     print(f"{people} people, {mode}: saccade bench {float(fps[3]):.1f} fps "
                           f"(median of {fps[2]}, wall time, replay included)")
+                if cpu_ms == cpu_ms:
+                    # Wall time per call counts the time other processes held the core; the CPU
+                    # time per frame spread by each node's share of the wall time removes most of it.
+                    wall_total = sum(r[3] for r in rows) or 1.0
+                    print(f"per node, CPU ms estimated as wall share x {cpu_ms:.3f} ms: " + ", ".join(
+                        f"{r[0]} {cpu_ms * r[3] / wall_total:.3f}"
+                        for r in sorted(rows, key=lambda r: -r[3])))
                 ranked = sorted((r for r in rows if r[1] != REPLAY), key=lambda r: -r[3])
                 print(f"{people} people, {mode}: heaviest nodes: " + ", ".join(
                     f"{r[0]} {r[3]:.3f} ms ({100 * r[3] / nodes_ms:.0f}%)"

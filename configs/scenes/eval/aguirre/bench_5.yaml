@@ -1,10 +1,13 @@
 # Five people standing in front of the robot's Bumblebee (1.2 m up), for the System 2 benchmark
 # (tests/bench/aguirre_bench.py): per-frame latency of configs/aguirre_interest.yaml with 1, 3
 # and 5 people detected and tracked. Everyone faces the robot (a face confirms a person) at
-# 2.2-3.2 m, at angles 0, +22, -11, +11, -22 degrees (the first n of them), staggered in depth so
-# that no one hides another's face; each sways 0.2 m sideways and back over 3 s (a recording of
-# 3 s loops without a jump); at 2 s all but the first turn their heads 15-20 degrees off the robot.
-# The hall of configs/scenes/approach.yaml without the poster. Schema: docs/scenes.md.
+# 2.2-3.2 m, at angles 0, -11, +11, +20, -22 degrees (the first n of them), staggered in depth so
+# that no one hides another's face. They stand still (a walker faces the way they walk, and a
+# face turned away confirms no one); at 2 s all but the first turn their heads 15-20 degrees off
+# the robot and back at 3 s, so a recording of 3 s loops without a jump.
+# The hall of configs/scenes/approach.yaml without the poster and the brick wall behind the
+# people (its repeating pattern gives false matches that join people in the plan view).
+# Schema: docs/scenes.md.
 #
 # The robot stands at (2, 5) facing +x: a person at distance d and angle a (left positive)
 # stands at (2 + d cos a, 5 + d sin a).
@@ -20,8 +23,6 @@ rooms:
     floor: {color: "#8c8a84", texture: {kind: noise, color2: "#5f5d58", scale: 0.03, contrast: 0.5}}
     ceiling: "#e8e8e4"
     walls: {color: "#c8c0b0", texture: {kind: noise, color2: "#8e8676", scale: 0.05, contrast: 0.5}}
-    wall_materials:
-      east: {color: "#b9a27f", texture: {kind: brick, color2: "#e0dcd2", scale: 0.25, contrast: 0.6}}
 
 furniture:
   - {id: pillar1, label: pillar, shape: cylinder, center: [8.5, 2.5], size: [0.5, 0.5, 3.5],
@@ -40,27 +41,10 @@ people:
     trousers: "#22252e"
     path:
       - {t: 0, at: [4.40, 5.00], yaw_deg: -180}
-      - {t: 1.5, at: [4.40, 5.20], yaw_deg: -180}
-      - {t: 3.0, at: [4.40, 5.00], yaw_deg: -180}
     head:
       - {t: 0, look_at: robot}
       - {t: 1.0, look_at: robot}
       - {t: 2.0, look_at: robot, yaw_deg: 0}
-      - {t: 3.0, look_at: robot}
-  # 2.2 m at +22 degrees
-  - id: ben
-    height: 1.85
-    hair: "#c9a66b"
-    shirt: {color: "#2e7d4f", texture: {kind: stripes, color2: "#10301e", scale: 0.03, contrast: 0.6}}
-    trousers: "#4a3b2a"
-    path:
-      - {t: 0, at: [4.04, 5.82], yaw_deg: -158}
-      - {t: 1.5, at: [4.11, 5.64], yaw_deg: -158}
-      - {t: 3.0, at: [4.04, 5.82], yaw_deg: -158}
-    head:
-      - {t: 0, look_at: robot}
-      - {t: 1.0, look_at: robot}
-      - {t: 2.0, look_at: robot, yaw_deg: 20}
       - {t: 3.0, look_at: robot}
   # 3.2 m at -11 degrees
   - id: chen
@@ -70,12 +54,10 @@ people:
     trousers: "#1f2f4f"
     path:
       - {t: 0, at: [5.14, 4.39], yaw_deg: 169}
-      - {t: 1.5, at: [5.18, 4.59], yaw_deg: 169}
-      - {t: 3.0, at: [5.14, 4.39], yaw_deg: 169}
     head:
       - {t: 0, look_at: robot}
       - {t: 1.0, look_at: robot}
-      - {t: 2.0, look_at: robot, yaw_deg: -20}
+      - {t: 2.0, look_at: robot, yaw_deg: 20}
       - {t: 3.0, look_at: robot}
   # 3.2 m at +11 degrees
   - id: dana
@@ -85,8 +67,19 @@ people:
     trousers: "#2b2b2b"
     path:
       - {t: 0, at: [5.14, 5.61], yaw_deg: -169}
-      - {t: 1.5, at: [5.18, 5.41], yaw_deg: -169}
-      - {t: 3.0, at: [5.14, 5.61], yaw_deg: -169}
+    head:
+      - {t: 0, look_at: robot}
+      - {t: 1.0, look_at: robot}
+      - {t: 2.0, look_at: robot, yaw_deg: -20}
+      - {t: 3.0, look_at: robot}
+  # 2.6 m at +20 degrees
+  - id: ben
+    height: 1.78
+    hair: "#3b2414"
+    shirt: {color: "#2e7d4f", texture: {kind: stripes, color2: "#10301e", scale: 0.03, contrast: 0.6}}
+    trousers: "#4a3b2a"
+    path:
+      - {t: 0, at: [4.44, 5.89], yaw_deg: -160}
     head:
       - {t: 0, look_at: robot}
       - {t: 1.0, look_at: robot}
@@ -100,8 +93,6 @@ people:
     trousers: "#3a3a3a"
     path:
       - {t: 0, at: [4.04, 4.18], yaw_deg: 158}
-      - {t: 1.5, at: [4.11, 4.36], yaw_deg: 158}
-      - {t: 3.0, at: [4.04, 4.18], yaw_deg: 158}
     head:
       - {t: 0, look_at: robot}
       - {t: 1.0, look_at: robot}
