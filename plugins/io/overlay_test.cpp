@@ -164,7 +164,8 @@ PacketRef overlay_objects(Harness& h, const std::vector<OverlayObject>& objects)
   return p;
 }
 
-cv::Mat render_overlay(Harness& h, const std::map<std::string, std::string>& params, const cv::Mat& image,
+cv::Mat render_overlay(Harness& h, const std::map<std::string, std::string>& params,
+                       const cv::Mat& image,
                const std::vector<OverlayObject>& objects) {
   auto node = h.make(kOverlayId, params);
   return mat_of(node->process({{h.image(image, SACCADE_PIXEL_BGR8, 8)},
@@ -205,13 +206,18 @@ const std::map<std::string, std::string> kBarsOnly = {
     {"color", "[0, 0, 255]"}, {"thickness", "1"}, {"labels", "false"}, {"scores", "false"},
     {"bars", "attention"},    {"bar_length", "40"}, {"bar_height", "4"}};
 const cv::Vec3b kBarRed(0, 0, 255), kBarDarkRed(0, 0, 64), kBarGray(50, 50, 50);
+
+// One object, box (10, 10) to (29, 29), with attribute `attention` = `value`.
+std::vector<OverlayObject> attention_at(float value) {
+  return {{1, "", {10, 10, 20, 20}, NAN, {{"attention", value}}}};
+}
 }  // namespace
 
 TEST_CASE("overlay: a bar's filled length is round(value / range · bar_length), beside the box") {
   Harness h;
   const cv::Mat gray(80, 300, CV_8UC3, cv::Scalar(50, 50, 50));
   // Box from (10, 10) to (29, 29): the bar starts at 29 + thickness 1 + 2 = 32.
-  const cv::Mat m = render_overlay(h, kBarsOnly, gray, {{1, "", {10, 10, 20, 20}, NAN, {{"attention", 0.25f}}}});
+  const cv::Mat m = render_overlay(h, kBarsOnly, gray, attention_at(0.25f));
   const std::vector<int> bar_rows = color_rows_in_column(m, 33, kBarRed);
   REQUIRE(bar_rows.size() == 4);  // bar_height
   CHECK(bar_rows.back() - bar_rows.front() == 3);
@@ -226,12 +232,12 @@ TEST_CASE("overlay: a bar's filled length is round(value / range · bar_length),
   // bar_range [0, 2]: 0.7 -> 0.35 · 40 = 14; beyond the range is clamped: full and empty.
   auto ranged = kBarsOnly;
   ranged["bar_range"] = "[0, 2]";
-  const cv::Mat r = render_overlay(h, ranged, gray, {{1, "", {10, 10, 20, 20}, NAN, {{"attention", 0.7f}}}});
+  const cv::Mat r = render_overlay(h, ranged, gray, attention_at(0.7f));
   CHECK(color_run_at(r, y, 32, kBarRed) == std::make_pair(32, 45));
-  const cv::Mat full = render_overlay(h, kBarsOnly, gray, {{1, "", {10, 10, 20, 20}, NAN, {{"attention", 1.5f}}}});
+  const cv::Mat full = render_overlay(h, kBarsOnly, gray, attention_at(1.5f));
   CHECK(color_run_at(full, y, 32, kBarRed) == std::make_pair(32, 71));
   CHECK(color_runs_in_row(full, y, kBarDarkRed).empty());
-  const cv::Mat empty = render_overlay(h, kBarsOnly, gray, {{1, "", {10, 10, 20, 20}, NAN, {{"attention", -3.0f}}}});
+  const cv::Mat empty = render_overlay(h, kBarsOnly, gray, attention_at(-3.0f));
   CHECK(color_run_at(empty, y, 32, kBarDarkRed) == std::make_pair(32, 71));
   CHECK(m.at<cv::Vec3b>(y, 32) != empty.at<cv::Vec3b>(y, 32));
 }
@@ -239,12 +245,13 @@ TEST_CASE("overlay: a bar's filled length is round(value / range · bar_length),
 TEST_CASE("overlay: a bar's text is its name and value as cv::putText writes it right of the bar") {
   Harness h;
   const cv::Mat gray(80, 300, CV_8UC3, cv::Scalar(50, 50, 50));
-  const cv::Mat m = render_overlay(h, kBarsOnly, gray, {{1, "", {10, 10, 20, 20}, NAN, {{"attention", 0.25f}}}});
+  const cv::Mat m = render_overlay(h, kBarsOnly, gray, attention_at(0.25f));
   const int top = color_rows_in_column(m, 33, kBarRed).front();
   // Expected: the same bar and box, and the text 3 px right of the bar, its baseline centred
   // with the text height in the row (row = max(bar height, text height) + 2).
   int baseline = 0;
-  const cv::Size text = cv::getTextSize("attention 0.25", cv::FONT_HERSHEY_SIMPLEX, 0.5, 1, &baseline);
+  const cv::Size text =
+      cv::getTextSize("attention 0.25", cv::FONT_HERSHEY_SIMPLEX, 0.5, 1, &baseline);
   const int row = std::max(4, text.height) + 2;
   const int row_top = top - (row - 4) / 2;
   CHECK(row_top == 10);
@@ -289,7 +296,8 @@ TEST_CASE("overlay: an absent or NaN attribute gets no bar and the next bar move
   none["bars"] = "";
   const cv::Mat plain = render_overlay(h, none, gray, {{1, "", {10, 10, 20, 20}, NAN, {}}});
   const cv::Mat nan_value =
-      render_overlay(h, two, gray, {{1, "", {10, 10, 20, 20}, NAN, {{"attention", NAN}, {"vx", 0.3f}}}});
+      render_overlay(h, two, gray,
+                     {{1, "", {10, 10, 20, 20}, NAN, {{"attention", NAN}, {"vx", 0.3f}}}});
   const cv::Mat no_attribute = render_overlay(h, two, gray, {{1, "", {10, 10, 20, 20}, NAN, {}}});
   cv::Mat diff;
   cv::absdiff(plain, nan_value, diff);
@@ -301,12 +309,14 @@ TEST_CASE("overlay: an absent or NaN attribute gets no bar and the next bar move
 TEST_CASE("overlay: bars go left of a box at the right edge and stay inside the image") {
   Harness h;
   int baseline = 0;
-  const cv::Size text = cv::getTextSize("attention 0.50", cv::FONT_HERSHEY_SIMPLEX, 0.5, 1, &baseline);
+  const cv::Size text =
+      cv::getTextSize("attention 0.50", cv::FONT_HERSHEY_SIMPLEX, 0.5, 1, &baseline);
   const int block_w = 40 + 3 + text.width;
   const int row = std::max(4, text.height) + 2;
   const cv::Mat gray(80, 300, CV_8UC3, cv::Scalar(50, 50, 50));
   // Box 240..279: no room on the right; the block ends thickness + 2 px left of the box.
-  const cv::Mat left = render_overlay(h, kBarsOnly, gray, {{1, "", {240, 20, 40, 40}, NAN, {{"attention", 0.5f}}}});
+  const cv::Mat left =
+      render_overlay(h, kBarsOnly, gray, {{1, "", {240, 20, 40, 40}, NAN, {{"attention", 0.5f}}}});
   const int x_left = 240 - 3 - block_w;
   const std::vector<int> rows = color_rows_in_column(left, x_left, kBarRed);
   REQUIRE(rows.size() == 4);
@@ -319,7 +329,8 @@ TEST_CASE("overlay: bars go left of a box at the right edge and stay inside the 
       render_overlay(h, kBarsOnly, narrow, {{1, "", {3, 50, 10, 15}, NAN, {{"attention", 0.5f}}}});
   const int x_in = narrow.cols - block_w;
   CHECK(x_in == 10);
-  const std::vector<int> rows_in = color_rows_in_column(inside, x_in + 15, kBarRed);  // clear of the box
+  // column x_in + 15 is clear of the box
+  const std::vector<int> rows_in = color_rows_in_column(inside, x_in + 15, kBarRed);
   REQUIRE(rows_in.size() == 4);
   const int y_in = rows_in.front();
   CHECK(y_in == 60 - row + (row - 4) / 2);
@@ -345,7 +356,8 @@ TEST_CASE("overlay: ids: true writes '#id' before the label; the default writes 
     return cv::countNonZero(diff.reshape(1)) == 0;
   };
   CHECK(same(render_overlay(h, {}, black, {person}), expected_with("person 0.90")));
-  CHECK(same(render_overlay(h, {{"ids", "true"}}, black, {person}), expected_with("#7 person 0.90")));
+  CHECK(same(render_overlay(h, {{"ids", "true"}}, black, {person}),
+             expected_with("#7 person 0.90")));
   CHECK(same(render_overlay(h, {{"ids", "true"}, {"labels", "false"}, {"scores", "false"}}, black,
                     {person}),
              expected_with("#7")));
@@ -357,7 +369,8 @@ TEST_CASE("overlay: ids: true writes '#id' before the label; the default writes 
   // An untracked object (id -1) has no id to write.
   OverlayObject untracked = person;
   untracked.id = -1;
-  CHECK(same(render_overlay(h, {{"ids", "true"}}, black, {untracked}), expected_with("person 0.90")));
+  CHECK(same(render_overlay(h, {{"ids", "true"}}, black, {untracked}),
+             expected_with("person 0.90")));
 }
 
 TEST_CASE("overlay: bad bars and bar_range params are refused at create, naming them") {
