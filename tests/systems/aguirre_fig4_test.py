@@ -26,7 +26,8 @@ tracker's Kalman filter has caught up with the end of a walk within the same sec
 The 3 x 3 table of interest and attention medians (and the SVM's class shares per segment) is
 printed and written to WORKDIR/fig4_table.md.
 
-usage: aguirre_fig4_test.py SACCADE CONFIG SCENE WORKDIR
+usage: aguirre_fig4_test.py SACCADE CONFIG SCENE WORKDIR [--set node.param=value]...
+(the --set options are passed to `saccade run`, e.g. --set camera.seed=5 for other sensor noise)
 """
 import json
 import math
@@ -48,11 +49,10 @@ DISTANCES = [("near", 1.5), ("medium", 2.5), ("far", 4.0)]
 POSES = [("away", "C"), ("turned", "B"), ("frontal", "A")]
 # (distance, pose): the pose hold of the scene, seconds (configs/scenes/eval/aguirre/fig4.yaml)
 HOLDS = {
-    ("far", "away"): (2.4, 5.4), ("far", "turned"): (5.8, 8.8), ("far", "frontal"): (9.2, 12.2),
-    ("medium", "away"): (14.6, 17.6), ("medium", "turned"): (18.0, 21.0),
-    ("medium", "frontal"): (21.4, 24.4),
-    ("near", "away"): (26.4, 29.4), ("near", "turned"): (29.8, 32.8),
-    ("near", "frontal"): (33.2, 36.2),
+    ("near", "away"): (1.9, 4.9), ("near", "turned"): (5.3, 8.3), ("near", "frontal"): (8.7, 11.7),
+    ("medium", "away"): (15.1, 18.1), ("medium", "turned"): (18.5, 21.5),
+    ("medium", "frontal"): (21.9, 24.9),
+    ("far", "away"): (29.0, 32.0), ("far", "turned"): (32.4, 35.4), ("far", "frontal"): (35.8, 38.8),
 }
 failures = []
 
@@ -63,7 +63,7 @@ def check(condition, message):
         failures.append(message)
 
 
-def run(saccade, config, scene, work):
+def run(saccade, config, scene, work, extra):
     shutil.rmtree(work, ignore_errors=True)
     os.makedirs(work)
     with open(config) as f:
@@ -80,7 +80,7 @@ def run(saccade, config, scene, work):
     with open(copy, "w") as f:
         yaml.safe_dump(graph, f, sort_keys=False)
     command = [saccade, "run", copy, "--set", f"camera.scene={os.path.abspath(scene)}",
-               "--out", work]
+               "--out", work] + extra
     print("$ " + " ".join(command))
     p = subprocess.run(command, capture_output=True, text=True)
     check(p.returncode == 0, f"saccade run exits 0 (got {p.returncode}) {p.stderr[-2000:]}")
@@ -102,10 +102,11 @@ def fmt(value):
 
 
 def main():
-    if len(sys.argv) != 5:
+    extra = sys.argv[5:]
+    if len(sys.argv) < 5 or len(extra) % 2 or any(a != "--set" for a in extra[::2]):
         sys.exit(__doc__)
     saccade, config, scene, work = sys.argv[1:5]
-    run(saccade, config, scene, work)
+    run(saccade, config, scene, work, extra)
 
     truth = {}
     for rec in read_jsonl(os.path.join(work, "truth.jsonl")):
