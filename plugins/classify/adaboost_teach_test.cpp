@@ -100,9 +100,6 @@ size_t log_count(const Harness& h, const std::string& part) {
   for (const auto& line : h.logs) n += contains(line, part);
   return n;
 }
-}  // namespace adaboost_teach_test
-
-using namespace adaboost_teach_test;
 
 TEST_CASE("teach grammar: labels, stop, retrain, in any case, a final period cut") {
   auto is_label = [](const std::string& line, const std::string& name) {
@@ -216,3 +213,5 @@ TEST_CASE("adaboost teach: one label is not enough, noise is ignored, errors say
   tour.frame(row_of(0, rng), tour.say("this is the " + std::string(40, 'x')));
   CHECK(log_count(h, "is longer than 31 bytes (a score's name); ignored") == 1);
 }
+
+}  // namespace adaboost_teach_test

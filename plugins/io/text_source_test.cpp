@@ -11,7 +11,8 @@
 
 using namespace saccade::test;
 
-namespace {
+// Helpers and test cases in one named namespace: the io tests are built as unity batches.
+namespace text_source_test {
 const char* kTextSourceId = "saccade.io.text_source";
 
 std::string text_of(const PacketRef& p) {
@@ -53,7 +54,6 @@ int connect_to(const fs::path& socket_path) {
 void send_all(int fd, const std::string& bytes) {
   REQUIRE(::write(fd, bytes.data(), bytes.size()) == ssize_t(bytes.size()));
 }
-}  // namespace
 
 TEST_CASE("text_source: a clock releases each line at the first frame at or after its time") {
   const fs::path dir = scratch_dir("text_source_clock");
@@ -162,3 +162,5 @@ TEST_CASE("text_source: lines from two socket clients, partial lines joined, clo
   }
   CHECK(!fs::exists(socket_path));  // removed with the node
 }
+
+}  // namespace text_source_test
