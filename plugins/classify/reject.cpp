@@ -147,7 +147,12 @@ class Reject : public Node {
     if (labels) {
       rows = uint32_t(line_starts_.size());
     } else if (perceptron_) {
-      rows = v.count / uint32_t(model_.feature_count());
+      const uint32_t f = uint32_t(model_.feature_count());
+      if (v.count % f != 0)
+        throw Error(SACCADE_ERROR_BAD_INPUT,
+                    "input 'confidence': " + std::to_string(v.count) + " values are not rows of "
+                        "the perceptron model's " + std::to_string(f) + " features");
+      rows = v.count / f;
     } else {
       for (uint32_t k = 0; k < v.count; ++k) rows += name_is(v.names, k, element_);
       if (rows == 0 && v.count > 0) rows = 1;  // refused below, naming the element

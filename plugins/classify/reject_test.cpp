@@ -133,7 +133,8 @@ TEST_CASE("reject: perceptron from a model file (the paper's advanced scheme)") 
                  "input 'confidence': element 1 is named 'd_sum', the model's feature 1 is "
                  "'diff1'"));
   CHECK(contains(error_of(h, *node, {h.vector({1, 2, 3}), PacketRef()}),
-                 "input 'confidence': 3 values per row, the perceptron model has 2 features"));
+                 "input 'confidence': 3 values are not rows of the perceptron model's 2 "
+                 "features"));
   CHECK(contains(error_of(h, *node, {h.vector({1, 2, 3}), text(h, "a\nb")}),
                  "input 'confidence': 3 values do not make 2 row(s) of equal length (one per "
                  "line of input 'label')"));
