@@ -1,6 +1,7 @@
 # The situations of Fig. 4 of Aguirre et al. (§4): one person in front of the robot at three
-# distances, at each holding three head poses, for tests/systems/aguirre_fig4_test.py. The hall,
-# the Bumblebee and the robot of configs/scenes/approach.yaml. Schema: docs/scenes.md.
+# distances, at each holding three head poses, for tests/systems/aguirre_fig4_test.py. The hall
+# (without its far pillars and the plant), the Bumblebee and the robot of
+# configs/scenes/approach.yaml. Schema: docs/scenes.md.
 #
 # The robot stands at (2, 5) facing +x; the camera is 0.1 m before its centre. The person stands
 # straight ahead (angle 0) facing the robot at 1.5 m (near), 2.5 m (medium) and 4.0 m (far) from
