@@ -9,8 +9,8 @@ trainings.
    saccade.io.jsonl_writer.
 2. Sort: a viewpoint is a pair of consecutive keys of the scene's robot path at the same
    position (the robot turning on the spot); frames between two viewpoints (the jumps) are
-   dropped. Each kept frame goes to OUT/train/<room>/ (viewpoints 0-15) or OUT/heldout/<room>/
-   (16-19), named vpKK_<timestamp>.png (the group of `--group-delimiter _` is the viewpoint).
+   dropped. Each kept frame goes to OUT/train/<room>/ (viewpoints 0-31) or OUT/heldout/<room>/
+   (32-39), named vpKK_<timestamp>.png (the group of `--group-delimiter _` is the viewpoint).
    The truth's `room` of every kept frame must be the viewpoint's room.
 3. Train (unless --no-train), printing each command and its output:
    a. `saccade train` of configs/models/biron_places_train.yaml (gist -> adaboost, 50 rounds,
@@ -41,7 +41,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
 SCENE = os.path.join(ROOT, "configs", "scenes", "apartment_train.yaml")
 TRAIN_CONFIG = os.path.join(ROOT, "configs", "models", "biron_places_train.yaml")
-HELD_OUT_VIEWPOINTS = range(16, 20)   # the scene's last four viewpoints, one per room
+HELD_OUT_VIEWPOINTS = range(32, 40)   # the scene's last eight viewpoints, two per room
 ROOMS = ["dining room", "hallway", "kitchen", "living room"]   # the folder (class) order
 
 
