@@ -166,8 +166,11 @@ class PlanView : public Node {
     for (uint32_t i = 0; i < pts.count; ++i) {
       const float* p = reinterpret_cast<const float*>(pts.data + size_t(i) * pts.point_stride);
       const double x = p[0], y = p[1], z = p[2];
-      if (!(z >= z_min_ && z <= z_max_) || !std::isfinite(x) || !std::isfinite(y)) continue;
-      const double fr = std::floor((x_max_ - x) * inv_cell), fc = std::floor((y_max_ - y) * inv_cell);
+      if (!(z >= z_min_ && z <= z_max_)) continue;
+      // Cell (floor of the scaled distances from the grid's far corner). The range tests also
+      // drop non-finite x, y (NaN fails them, ±inf lies outside), and on [0, rows) floor is
+      // truncation, so no floor call per point.
+      const double fr = (x_max_ - x) * inv_cell, fc = (y_max_ - y) * inv_cell;
       if (!(fr >= 0 && fr < rows_ && fc >= 0 && fc < cols_)) continue;
       const int r = static_cast<int>(fr), c = static_cast<int>(fc);
       double w = 1.0;

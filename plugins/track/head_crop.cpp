@@ -114,6 +114,7 @@ class HeadCrop : public Node {
       cos_[size_t(k)] = std::cos(2 * kPi * k / points_);
       sin_[size_t(k)] = std::sin(2 * kPi * k / points_);
     }
+    for (auto* v : {&offset_x_, &offset_y_, &normal_x_, &normal_y_}) v->resize(size_t(points_));
     kept_.reserve(64);
   }
 
@@ -216,38 +217,60 @@ class HeadCrop : public Node {
     cv::Sobel(gray_(roi_), gy_, CV_32F, 0, 1, 3);
 
     Ellipse best = start;
-    double best_score = score(start);
+    perimeter(start.a, start.b);
+    double best_score = score(start.cx, start.cy);
     const double scales[] = {1.0, 1 - scale_step_, 1 + scale_step_};
     for (double s : scales) {
       if (scale_step_ == 0 && s != 1.0) continue;
+      const double a = start.a * s, b = start.b * s;
+      perimeter(a, b);  // the offsets below share the ellipse's size
       for (int dy = -radius; dy <= radius; ++dy)
         for (int dx = -radius; dx <= radius; ++dx) {
-          const Ellipse e{start.cx + dx, start.cy + dy, start.a * s, start.b * s};
-          const double v = score(e);
+          const double cx = start.cx + dx, cy = start.cy + dy;
+          const double v = score(cx, cy);
           if (v > best_score) {
             best_score = v;
-            best = e;
+            best = Ellipse{cx, cy, a, b};
           }
         }
     }
     return best;
   }
 
-  // Birchfield's gradient score: mean |normal · gradient| over the perimeter samples.
-  double score(const Ellipse& e) const {
+  // The perimeter samples of an ellipse with semi-axes a, b around the origin and their unit
+  // normals, (cos t / a, sin t / b) normalized: the same for every offset of the search, so
+  // computed once per size (the arithmetic is the one score used per sample before).
+  void perimeter(double a, double b) {
+    for (size_t k = 0; k < size_t(points_); ++k) {
+      const double c = cos_[k], s = sin_[k];
+      offset_x_[k] = a * c;
+      offset_y_[k] = b * s;
+      double nx = c / a, ny = s / b;
+      const double norm = std::sqrt(nx * nx + ny * ny);
+      normal_x_[k] = nx / norm;
+      normal_y_[k] = ny / norm;
+    }
+  }
+
+  // std::lround (half away from zero) for |v| < 2^62, inline: truncation and the exact
+  // remainder v - trunc(v) decide the rounding, as lround does.
+  static long round_half_away(double v) {
+    const long t = static_cast<long>(v);
+    const double f = v - static_cast<double>(t);
+    return f >= 0.5 ? t + 1 : f <= -0.5 ? t - 1 : t;
+  }
+
+  // Birchfield's gradient score of the ellipse last given to perimeter(), centred at (cx, cy):
+  // mean |normal · gradient| over the perimeter samples.
+  double score(double cx, double cy) const {
     double sum = 0;
     int inside = 0;
-    for (int k = 0; k < points_; ++k) {
-      const double c = cos_[size_t(k)], s = sin_[size_t(k)];
-      const int x = static_cast<int>(std::lround(e.cx + e.a * c)) - roi_.x;
-      const int y = static_cast<int>(std::lround(e.cy + e.b * s)) - roi_.y;
+    for (size_t k = 0; k < size_t(points_); ++k) {
+      const long x = round_half_away(cx + offset_x_[k]) - roi_.x;
+      const long y = round_half_away(cy + offset_y_[k]) - roi_.y;
       if (x < 0 || y < 0 || x >= roi_.width || y >= roi_.height) continue;
-      // Normal of (a cos t, b sin t): (cos t / a, sin t / b), normalized.
-      double nx = c / e.a, ny = s / e.b;
-      const double norm = std::sqrt(nx * nx + ny * ny);
-      nx /= norm;
-      ny /= norm;
-      sum += std::abs(nx * gx_.at<float>(y, x) + ny * gy_.at<float>(y, x));
+      sum += std::abs(normal_x_[k] * gx_.at<float>(int(y), int(x)) +
+                      normal_y_[k] * gy_.at<float>(int(y), int(x)));
       ++inside;
     }
     return 2 * inside < points_ ? 0.0 : sum / points_;
@@ -260,6 +283,8 @@ class HeadCrop : public Node {
   int points_;
   double margin_;
   std::vector<double> cos_, sin_;
+  // Perimeter offsets and unit normals of the current search size (perimeter()).
+  std::vector<double> offset_x_, offset_y_, normal_x_, normal_y_;
   // Reused across calls.
   cv::Mat gray_, gray_storage_, padded_, gx_, gy_;
   cv::Rect roi_;
