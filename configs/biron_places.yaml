@@ -27,7 +27,8 @@
 #                   target_pan, target_tilt, pan}: active_view per frame
 #   commands.jsonl  vector {pan, tilt} (deg): only on frames where active_view moves the camera
 #   camera.jsonl    vector {pan, tilt, pan_speed, tilt_speed, moving}: the pan-tilt state
-#   truth.jsonl     text: the simulator's truth per frame (JSON: `room`, `people`, poses; drivers.md)
+#   truth.jsonl     text: the simulator's truth per frame (JSON: `room`, `people`, poses;
+#                   docs/drivers.md)
 #   biron_places.avi  the camera's view, the truth's people boxes drawn (labelled `person`, with
 #                   their visibility), where active vision's pans show as the view turning away
 #
@@ -37,9 +38,12 @@
 #   active vision off (nothing is ever judged rejected by active_view, the camera stays at 0):
 #       --set look.reject_threshold=2
 #   strategy: --set look.strategy=fixed_pan|avoid_person|deepest (deepest needs a laser scan on
-#       look.scan, not wired here); --set look.step_deg=30, look.max_attempts=3
-#   scene: --set ptu.scene=scenes/apartment_person.yaml (a person in front of the robot) or
-#       scenes/apartment_rearranged.yaml (furniture moved); a part of the tour:
+#       look.scan, not wired here); --set look.step_deg=30, look.max_attempts=3,
+#       look.settle_frames=5 (still frames before a view is judged), look.home_after_s=3
+#       (an accepted view away from pan 0 returns home after this long; 0 = stays)
+#   scene (a path given by --set is taken from the working directory, here the repository's):
+#       --set ptu.scene=configs/scenes/apartment_person.yaml (a person in front of the robot)
+#       or configs/scenes/apartment_rearranged.yaml (furniture moved); a part of the tour:
 #       --set ptu.start=26 --set ptu.end=40 (seconds)
 #   vote windows: --set vote.windows=[5,10,20]; no vote: --set vote.windows=[1]
 # The person input of active_view (avoid_person's side) is the simulator's truth
@@ -49,7 +53,8 @@
 # The interactive training tour (labels from timed utterances, the model trained while the
 # robot drives) is configs/examples/teach_places.yaml; the model it saves
 # (out/teach_places/places_model.txt) runs here with
-#   --set gist.model=out/teach_places/places_model.txt --set places.model=...same...
+#   --set gist.model=out/teach_places/places_model.txt
+#   --set places.model=out/teach_places/places_model.txt
 #   --set reject.mode=threshold --set reject.model=
 # (the perceptron is trained on this file's model's confidence and does not fit another model).
 saccade: 1
@@ -87,7 +92,12 @@ nodes:
       rejected: reject.rejection
       state: { from: ptu.state, sync: exact }
       person: { from: ptu.truth_objects, sync: exact }
-    params: { strategy: avoid_person, step_deg: 30, max_attempts: 3, settle_frames: 5 }
+    params:
+      strategy: avoid_person
+      step_deg: 30
+      max_attempts: 3
+      settle_frames: 5
+      home_after_s: 3
   view:
     plugin: saccade.io.overlay
     inputs:
