@@ -98,12 +98,14 @@ nodes:
 
   # §2: a face in the head region confirms a person (Viola-Jones, OpenCV's frontal face
   # cascade from Debian's opencv-data, as the paper used OpenCV's).
-  # open: the region is widened by 20 % and scaled up to 64 px, without which faces are found
-  # only up to about 1 m at 320x240 (docs/nodes/detect.md).
+  # open: the region is widened by 20 % and scaled up to 96 px, without which faces are found
+  # only up to about 1 m at 320x240 (docs/nodes/detect.md). 96 rather than the node's 64: on
+  # the approach and crossing scenes (tests/systems/aguirre_detection_eval.py --full) it
+  # doubles the people confirmed (recall 0.13 -> 0.27 and 0.22 -> 0.54), precision 1 either way.
   faces:
     plugin: saccade.detect.cascade
     inputs: { image: camera.left, candidates: { from: candidates.objects, sync: exact } }
-    params: { keep: all, margin: 0.2, min_region: 64 }
+    params: { keep: all, margin: 0.2, min_region: 96 }
 
   # §2: Kalman prediction, Hungarian assignment on position and the torso colour 40 cm below
   # the head top, colour model updated over time; a track starts once a face confirmed it.
