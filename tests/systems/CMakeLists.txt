@@ -198,18 +198,3 @@ if(TARGET saccade AND TARGET saccade_drivers AND TARGET saccade_io AND TARGET sa
                    $<TARGET_FILE:saccade> ${CMAKE_CURRENT_BINARY_DIR}/biron_table1.md --quick)
   set_tests_properties(systems.biron_table1 PROPERTIES TIMEOUT 600 LABELS systems)
 endif()
-
-# System 4, the paper's Table 1: configs/biron_places.yaml on the test tour and the tour with a
-# person (--quick; the full run, with the rearranged furniture and both schemes with active
-# vision, is the command in docs/systems.md): per room the correct rate without people and, on
-# the frames with the person in view, correct and rejected with the simple and the advanced
-# rejection, then with active vision. Fails when the rooms' mean correct rate without people is
-# below 0.5 (chance 0.25) or a room's below 0.35, when the advanced rejection does not reject a
-# larger share of the person frames than of the clear ones, or an episode exceeds max_attempts.
-if(TARGET saccade AND TARGET saccade_drivers AND TARGET saccade_io AND TARGET saccade_features
-   AND TARGET saccade_classify AND TARGET saccade_filter AND TARGET saccade_control)
-  add_test(NAME systems.biron_table1
-           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/biron_table1_eval.py
-                   $<TARGET_FILE:saccade> ${CMAKE_CURRENT_BINARY_DIR}/biron_table1.md --quick)
-  set_tests_properties(systems.biron_table1 PROPERTIES TIMEOUT 600 LABELS systems)
-endif()
