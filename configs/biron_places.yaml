@@ -29,8 +29,10 @@
 #   camera.jsonl    vector {pan, tilt, pan_speed, tilt_speed, moving}: the pan-tilt state
 #   truth.jsonl     text: the simulator's truth per frame (JSON: `room`, `people`, poses;
 #                   docs/drivers.md)
-#   biron_places.avi  the camera's view, the truth's people boxes drawn (labelled `person`, with
-#                   their visibility), where active vision's pans show as the view turning away
+#   biron_places.avi  the camera's view with the truth's objects in it (furniture and people:
+#                   boxes, labels, visibility), where active vision's pans show as the view
+#                   turning away; the room itself is not drawn (saccade.io.overlay has no text
+#                   input): it is in rooms.jsonl
 #
 # Switches (`--set NODE.PARAM=VALUE`):
 #   rejection scheme, the simple one (Table 1's "H < 0": margin below t_max):

@@ -6,7 +6,7 @@
    with the truth's timestamps; the rooms are room names or `unknown`, `unknown` exactly on the
    frames `decision.jsonl` says rejected; the single-frame room is the truth's on at least 0.75
    of the frames, and the room of the accepted frames (voted, not rejected) on at least 0.85
-   (measured: 0.91 and 0.97 here; 0.78 and 0.84 over the whole tour, docs/systems.md: this part
+   (measured: 0.93 and 0.98 here; 0.82 and 0.87 over the whole tour, docs/systems.md: this part
    is a fair one, the floors leave room for small changes of the models).
 2. apartment_person.yaml from 4 to 16 s (the resident 1.4 m in front of the robot in the living
    room, then ahead of it through the door), the threshold scheme (margin < 0): frames are
