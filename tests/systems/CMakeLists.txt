@@ -128,8 +128,8 @@ endif()
 # truth, on 1.5-5.5 s of configs/scenes/eval/aguirre/crossing.yaml (--quick; the full runs, both
 # scenes, are the commands in docs/systems.md). Detection: precision and recall of the plan
 # view's candidates and of the face-confirmed ones (floors in the script's header). Tracking:
-# CLEAR-MOT with scipy's assignment, MOTA > 0 on the crossing and no id switch while everyone
-# stands apart (5-8 s).
+# CLEAR-MOT with scipy's assignment: MOTA > 0.5 and no id passed between people on the
+# crossing, no id switch while everyone stands apart (5-8 s).
 if(TARGET saccade AND TARGET saccade_drivers AND TARGET saccade_stereo AND TARGET saccade_people
    AND TARGET saccade_detect AND TARGET saccade_track AND TARGET saccade_classify
    AND TARGET saccade_filter AND TARGET saccade_fuzzy AND TARGET saccade_io)

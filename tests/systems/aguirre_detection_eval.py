@@ -28,21 +28,23 @@ Figures, for the candidates of the plan view and for the face-confirmed ones (fa
   people is also given by head-pose class (A frontal, B slightly turned, C away);
 - per person: frames in full view, found as a candidate, confirmed by a face.
 
-Scenes: configs/scenes/approach.yaml (four people approaching, 30 s) and
+Scenes: configs/scenes/approach.yaml (four people approaching, 30 s),
 configs/scenes/eval/aguirre/crossing.yaml (three people, two crossing in front of the robot,
-14 s).
+14 s) and crossing_close.yaml (two people in alike clothes crossing 0.6 m behind one another,
+12 s).
 
 --quick (ctest systems.aguirre_detection) runs 1.5-5.5 s of the crossing scene (measured:
-candidates precision 1.00, recall 0.86; confirmed precision 1.00, recall of the frontal people
-0.21) and fails when the candidates' precision < 0.9 or recall < 0.7 (docs/nodes/people.md
+candidates precision 1.00, recall 0.91; confirmed precision 1.00, recall of the frontal people
+0.72) and fails when the candidates' precision < 0.9 or recall < 0.7 (docs/nodes/people.md
 measures 1.0 and 0.90 on the approach scene), the confirmed ones' precision < 0.9, or the recall
-of the confirmed frontal (A) people in full view < 0.1: one face in ten frames of a frontal
-person, well above the none of a face test that never fires, starts the person's track within
-about a second (a track is born from one confirmed detection, saccade.track.people). --full runs
-the whole scenes, adds OpenCV's cascade (Python) on the left images as a cross-check, and
-writes the figures of docs/systems.md to REPORT.
+of the confirmed frontal (A) people in full view < 0.4: a face test that never fires scores 0,
+and with the node's default min_region of 64 px instead of the config's 96 the window measures
+0.21 (a track is born from one confirmed detection, saccade.track.people, so this recall sets
+how soon people are tracked). --full runs the whole scenes, adds OpenCV's cascade (Python) on
+the left images as a cross-check, and writes the figures of docs/systems.md to REPORT.
 
 usage: aguirre_detection_eval.py SACCADE WORKDIR (--quick | --full) [REPORT]
+                                 [--set NODE.PARAM=VALUE ...]
 """
 import json
 import math
@@ -60,6 +62,7 @@ ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 CONFIG = os.path.join(ROOT, "configs", "aguirre_interest.yaml")
 APPROACH = os.path.join(ROOT, "configs", "scenes", "approach.yaml")
 CROSSING = os.path.join(ROOT, "configs", "scenes", "eval", "aguirre", "crossing.yaml")
+CROSSING_CLOSE = os.path.join(ROOT, "configs", "scenes", "eval", "aguirre", "crossing_close.yaml")
 FPS = 30
 CASCADE = "/usr/share/opencv4/haarcascades/haarcascade_frontalface_default.xml"
 MATCH_M = 0.5
@@ -99,10 +102,11 @@ def read_jsonl(path):
     return records
 
 
-def run_pipeline(saccade, scene, work, start=None, end=None, images=False):
+def run_pipeline(saccade, scene, work, start=None, end=None, images=False, sets=()):
     """Runs the config on SCENE (seconds START..END) into WORK; returns the frames as a list of
     (timestamp_ns, truth people, candidates, tracks) in time order. With IMAGES the left
-    images are written too, as WORK/left/NNNNNN.png in frame order."""
+    images are written too, as WORK/left/NNNNNN.png in frame order. SETS: NODE.PARAM=VALUE
+    overrides given to `saccade run --set` (to compare the detection nodes' params)."""
     shutil.rmtree(work, ignore_errors=True)
     os.makedirs(work)
     with open(CONFIG) as f:
@@ -141,6 +145,8 @@ def run_pipeline(saccade, scene, work, start=None, end=None, images=False):
         command += ["--set", f"camera.start={start}"]
     if end is not None:
         command += ["--set", f"camera.end={end}"]
+    for value in sets:
+        command += ["--set", value]
     p = subprocess.run(command, capture_output=True, text=True)
     if p.returncode != 0:
         sys.exit(f"saccade run {os.path.basename(scene)} failed ({p.returncode}):\n"
@@ -227,8 +233,8 @@ def evaluate(pose, frames):
 
 
 def cascade_on(gray, box, cascade, margin=0.2, min_region=64):
-    """OpenCV's cascade on BOX widened and scaled up as saccade.detect.cascade does (its
-    defaults in the config: margin 0.2, min_region 64, scale 1.1, 3 neighbours): True when
+    """OpenCV's cascade on BOX widened and scaled up as saccade.detect.cascade does (margin and
+    min_region of the config's faces node, the node's scale 1.1 and 3 neighbours): True when
     a face is found."""
     x, y, w, h = box
     x0 = int(np.clip(math.floor(x - margin * w), 0, gray.shape[1]))
@@ -241,18 +247,18 @@ def cascade_on(gray, box, cascade, margin=0.2, min_region=64):
     side = min(roi.shape)
     if side < min_region:
         scale = min_region / side
-        roi = cv2.resize(roi, (round(roi.shape[1] * scale), round(roi.shape[0] * scale)),
-                         interpolation=cv2.INTER_LINEAR)
+        size = (math.floor(roi.shape[1] * scale + 0.5), math.floor(roi.shape[0] * scale + 0.5))
+        roi = cv2.resize(roi, size, interpolation=cv2.INTER_LINEAR)   # lround, as the node
     return len(cascade.detectMultiScale(roi, 1.1, 3)) > 0
 
 
-def cascade_check(pose, frames, work):
+def cascade_check(pose, frames, work, model=CASCADE, margin=0.2, min_region=64):
     """Per person in full view: frames where OpenCV's cascade finds a face in the truth head
     box (so the face is findable at all), and in the matched candidate's head region; and the
     share of candidates whose face attribute equals OpenCV's result on their region."""
-    cascade = cv2.CascadeClassifier(CASCADE)
+    cascade = cv2.CascadeClassifier(model)
     if cascade.empty():
-        sys.exit(f"{CASCADE}: cannot load the cascade")
+        sys.exit(f"{model}: cannot load the cascade")
     rows, same, total = {}, 0, 0
     for n, (_, people, candidates, _) in enumerate(frames):
         image = cv2.imread(os.path.join(work, "left", f"{n:06}.png"))
@@ -263,16 +269,18 @@ def cascade_check(pose, frames, work):
         for c in located:
             if "box" in c:
                 total += 1
-                same += cascade_on(image, c["box"], cascade) == (c["attributes"]["face"] >= 0.5)
+                same += (cascade_on(image, c["box"], cascade, margin, min_region)
+                         == (c["attributes"]["face"] >= 0.5))
         matched = {j: i for i, j, _ in match(pose, located, people)}
         for j, p in enumerate(people):
             if not in_full_view(p):
                 continue
             row = rows.setdefault(p["id"], [0, 0, 0])
-            row[0] += cascade_on(image, p["head_box"], cascade)
+            row[0] += cascade_on(image, p["head_box"], cascade, margin, min_region)
             if j in matched and "box" in located[matched[j]]:
                 row[1] += 1
-                row[2] += cascade_on(image, located[matched[j]]["box"], cascade)
+                row[2] += cascade_on(image, located[matched[j]]["box"], cascade, margin,
+                                     min_region)
     return rows, same, total
 
 
@@ -303,27 +311,49 @@ def summary(name, frames, stats, persons):
     return "\n".join(lines) + "\n"
 
 
-def main():
-    args = [a for a in sys.argv[1:] if not a.startswith("--")]
-    flags = [a for a in sys.argv[1:] if a.startswith("--")]
+def parse_args(usage):
+    """(positional arguments, [--quick or --full], --set values); exits with USAGE otherwise."""
+    args, flags, sets = [], [], []
+    argv = sys.argv[1:]
+    while argv:
+        a = argv.pop(0)
+        if a == "--set" and argv:
+            sets.append(argv.pop(0))
+        elif a.startswith("--"):
+            flags.append(a)
+        else:
+            args.append(a)
     if len(args) not in (2, 3) or flags not in (["--quick"], ["--full"]):
-        sys.exit(__doc__)
+        sys.exit(usage)
+    return args, flags, sets
+
+
+def main():
+    args, flags, sets = parse_args(__doc__)
     saccade, work = args[0], os.path.abspath(args[1])
     report = args[2] if len(args) == 3 else None
     if flags == ["--quick"]:
         runs = [("crossing 1.5-5.5 s", CROSSING, 1.5, 5.5)]
     else:
-        runs = [("approach", APPROACH, None, None), ("crossing", CROSSING, None, None)]
-    text = ["## Detection (aguirre_detection_eval.py " + flags[0] + ")", ""]
+        runs = [("approach", APPROACH, None, None), ("crossing", CROSSING, None, None),
+                ("crossing_close", CROSSING_CLOSE, None, None)]
+    text = ["## Detection (aguirre_detection_eval.py " + " ".join(
+        flags + [f"--set {v}" for v in sets]) + ")", ""]
     failures = []
     for name, scene, start, end in runs:
         folder = os.path.join(work, name.split()[0])
         full = flags == ["--full"]
-        frames = run_pipeline(saccade, scene, folder, start, end, images=full)
+        frames = run_pipeline(saccade, scene, folder, start, end, images=full, sets=sets)
         stats, persons = evaluate(robot_pose(scene), frames)
         block = summary(name, frames, stats, persons)
         if full:
-            rows, same, total = cascade_check(robot_pose(scene), frames, folder)
+            with open(CONFIG) as f:
+                faces = yaml.safe_load(f)["nodes"]["faces"].get("params", {})
+            faces.update(dict(v[len("faces."):].split("=", 1) for v in sets
+                              if v.startswith("faces.")))
+            rows, same, total = cascade_check(
+                robot_pose(scene), frames, folder, faces.get("model", CASCADE),
+                float(faces.get("margin", 0.2)), int(faces.get("min_region", 64)))
             block += ("\nOpenCV's cascade (Python, same model and params) on the left images: "
                       f"its result on the candidates' head regions equals the node's face "
                       f"attribute for {same} of {total} candidates.\n\n"
@@ -340,8 +370,8 @@ def main():
             checks = [(ratio(c["true"], c["detections"]) >= 0.9, "candidate precision >= 0.9"),
                       (ratio(c["found"], c["people"]) >= 0.7, "candidate recall >= 0.7"),
                       (ratio(f["true"], f["detections"]) >= 0.9, "confirmed precision >= 0.9"),
-                      (ratio(*f["by_class"]["A"]) >= 0.1,
-                       "recall of the confirmed frontal (A) people >= 0.1")]
+                      (ratio(*f["by_class"]["A"]) >= 0.4,
+                       "recall of the confirmed frontal (A) people >= 0.4")]
             for ok, message in checks:
                 print(("ok    " if ok else "FAIL  ") + message)
                 if not ok:

@@ -1,8 +1,10 @@
 #!/usr/bin/python3
 """System 2 (Aguirre et al. §2): CLEAR-MOT figures (Bernardin and Stiefelhagen 2008) of the
 people tracker of configs/aguirre_interest.yaml (saccade.track.people) on the simulated
-crossing scene (configs/scenes/eval/aguirre/crossing.yaml: amy and bo cross in front of the
-robot, amy hiding bo, twice; cai stands behind them), against the simulator's truth.
+crossing scenes, against the simulator's truth: configs/scenes/eval/aguirre/crossing.yaml
+(amy and bo, dressed differently and 0.9 m apart in depth, cross in front of the robot twice,
+amy hiding bo; cai stands behind them) and crossing_close.yaml (eva and fin, in the same grey
+shirt and 0.6 m apart in depth, cross twice).
 
 The run is that of aguirre_detection_eval.py (same config copy, the tracker's tracks logged by
 a jsonl_writer). Each frame:
@@ -16,16 +18,22 @@ a jsonl_writer). Each frame:
   tracker's own Hungarian solver, plugins/track/hungarian.cpp);
 - a match to a person not to be tracked (visibility < 0.5) is neither a hit nor a false
   positive; an unmatched track is a false positive, an unmatched person to track a miss; an id
-  switch is a person matched to another track id than the one it was last matched to.
+  switch is a person matched to another track id than the one it was last matched to; it is a
+  swap when that track followed another person before (else the tracker deleted the person's
+  track, after max_misses frames without a detection, and started a new one).
 MOTA = 1 - (misses + false positives + id switches) / people to track, summed over the frames;
 MOTP = mean floor distance of the hits.
 
---quick (ctest systems.aguirre_tracking): 1.5-5.5 s (the first crossing) and 5-8 s (everyone
-standing apart), fails when MOTA <= 0 on the crossing window (a tracker that outputs nothing
-scores 0) or when any id switches on the standing window or when a person there is tracked with
-two ids; --full: the whole scene, figures written to REPORT.
+--quick (ctest systems.aguirre_tracking): 1.5-5.5 s (the first crossing; measured MOTA 0.91,
+3 id switches, all new tracks after an occlusion, no swap) and 5-8 s (everyone standing apart;
+MOTA 0.97, no id switch). Fails when MOTA <= 0.5 on the crossing (a tracker that outputs
+nothing scores 0; with the node's min_region of 64 px in the face test the window measures
+0.57), when an id passes from one person to another there, when any id switches on the
+standing window or a person there is tracked with two ids. --full: the whole scenes, figures
+written to REPORT.
 
 usage: aguirre_tracking_eval.py SACCADE WORKDIR (--quick | --full) [REPORT]
+                                [--set NODE.PARAM=VALUE ...]
 """
 import math
 import os
@@ -47,7 +55,7 @@ def to_track(person):
 
 def clear_mot(pose, frames, gate=detection.MATCH_M):
     counts = {"people": 0, "hits": 0, "misses": 0, "false_positives": 0, "id_switches": 0,
-              "frames": len(frames)}
+              "swaps": 0, "frames": len(frames)}
     distances = []
     previous = {}     # person id -> track id matched in the previous frame
     last = {}         # person id -> track id it was last matched to
@@ -82,7 +90,11 @@ def clear_mot(pose, frames, gate=detection.MATCH_M):
             distances.append(distance[i, j])
             if person in last and last[person] != track:
                 counts["id_switches"] += 1
-                switches.append((t, person, last[person], track))
+                # a swap: the new track followed someone else before (else it is a new track,
+                # born after the old one was deleted)
+                swap = any(track in ids for other, ids in ids_of.items() if other != person)
+                counts["swaps"] += swap
+                switches.append((t, person, last[person], track, swap))
             last[person] = track
             if not ids_of.setdefault(person, []) or ids_of[person][-1] != track:
                 ids_of[person].append(track)
@@ -100,36 +112,37 @@ def clear_mot(pose, frames, gate=detection.MATCH_M):
 
 def summary(name, counts, ids_of, switches, t0):
     lines = [f"### {name}: {counts['frames']} frames", "",
-             "| people to track | hits | misses | false positives | id switches | MOTA | MOTP |",
+             "| people to track | hits | misses | false positives | id switches (swaps) | MOTA "
+             "| MOTP |",
              "| --- | --- | --- | --- | --- | --- | --- |",
              f"| {counts['people']} | {counts['hits']} | {counts['misses']} | "
-             f"{counts['false_positives']} | {counts['id_switches']} | {counts['mota']:.3f} | "
-             f"{counts['motp']:.2f} m |", ""]
+             f"{counts['false_positives']} | {counts['id_switches']} ({counts['swaps']}) | "
+             f"{counts['mota']:.3f} | {counts['motp']:.2f} m |", ""]
     lines.append("Track ids per person, in order: " + "; ".join(
         f"{p} {ids}" for p, ids in sorted(ids_of.items())))
-    for t, person, old, new in switches:
-        lines.append(f"- id switch at {(t - t0) / 1e9:.2f} s: {person} {old} -> {new}")
+    for t, person, old, new, swap in switches:
+        lines.append(f"- id switch at {(t - t0) / 1e9:.2f} s: {person} {old} -> {new}"
+                     + (f" (swap: {new} followed someone else before)" if swap else " (new track)"))
     return "\n".join(lines) + "\n"
 
 
 def main():
-    args = [a for a in sys.argv[1:] if not a.startswith("--")]
-    flags = [a for a in sys.argv[1:] if a.startswith("--")]
-    if len(args) not in (2, 3) or flags not in (["--quick"], ["--full"]):
-        sys.exit(__doc__)
+    args, flags, sets = detection.parse_args(__doc__)
     saccade, work = args[0], os.path.abspath(args[1])
     report = args[2] if len(args) == 3 else None
-    scene = detection.CROSSING
-    pose = detection.robot_pose(scene)
     if flags == ["--quick"]:
-        runs = [("crossing 1.5-5.5 s", 1.5, 5.5), ("standing 5-8 s", 5.0, 8.0)]
+        runs = [("crossing 1.5-5.5 s", detection.CROSSING, 1.5, 5.5),
+                ("standing 5-8 s", detection.CROSSING, 5.0, 8.0)]
     else:
-        runs = [("crossing", None, None)]
-    text = ["## Tracking (aguirre_tracking_eval.py " + flags[0] + ")", ""]
+        runs = [("crossing", detection.CROSSING, None, None),
+                ("crossing_close", detection.CROSSING_CLOSE, None, None)]
+    text = ["## Tracking (aguirre_tracking_eval.py " + " ".join(
+        flags + [f"--set {v}" for v in sets]) + ")", ""]
     failures = []
-    for name, start, end in runs:
-        frames = detection.run_pipeline(saccade, scene,
-                                        os.path.join(work, name.split()[0]), start, end)
+    for name, scene, start, end in runs:
+        pose = detection.robot_pose(scene)
+        frames = detection.run_pipeline(saccade, scene, os.path.join(work, name.split()[0]),
+                                        start, end, sets=sets)
         counts, ids_of, switches = clear_mot(pose, frames)
         # times from the scene's start: the first frame is at START
         t0 = frames[0][0] - round((start or 0.0) * 1e9)
@@ -138,7 +151,9 @@ def main():
         text.append(block)
         if flags == ["--quick"]:
             if name.startswith("crossing"):
-                checks = [(counts["mota"] > 0, f"MOTA > 0 on the crossing (got {counts['mota']:.3f})")]
+                checks = [(counts["mota"] > 0.5,
+                           f"MOTA > 0.5 on the crossing (got {counts['mota']:.3f})"),
+                          (counts["swaps"] == 0, "no id passes from one person to another")]
             else:
                 checks = [(counts["id_switches"] == 0, "no id switch while everyone stands apart"),
                           (all(len(v) == 1 for v in ids_of.values()),
