@@ -20,7 +20,9 @@ a jsonl_writer). Each frame:
   positive; an unmatched track is a false positive, an unmatched person to track a miss; an id
   switch is a person matched to another track id than the one it was last matched to; it is a
   swap when that track followed another person before (else the tracker deleted the person's
-  track, after max_misses frames without a detection, and started a new one).
+  track, after max_misses frames without a detection, and started a new one). Tracks that
+  followed two people are listed too (a person's first track may be another's old one, which
+  CLEAR-MOT does not count as a switch).
 MOTA = 1 - (misses + false positives + id switches) / people to track, summed over the frames;
 MOTP = mean floor distance of the hits.
 
@@ -104,6 +106,14 @@ def clear_mot(pose, frames, gate=detection.MATCH_M):
                 counts["people"] += 1
                 if j not in matched_people:
                     counts["misses"] += 1
+    # a track that followed two people (a person's first track may be another's old one,
+    # which CLEAR-MOT does not count as a switch)
+    followed = {}
+    for person, ids in ids_of.items():
+        for track in ids:
+            followed.setdefault(track, set()).add(person)
+    counts["shared_tracks"] = sorted(track for track, people in followed.items()
+                                     if len(people) > 1)
     errors = counts["misses"] + counts["false_positives"] + counts["id_switches"]
     counts["mota"] = 1.0 - errors / counts["people"] if counts["people"] else float("nan")
     counts["motp"] = float(np.mean(distances)) if distances else float("nan")
@@ -119,7 +129,8 @@ def summary(name, counts, ids_of, switches, t0):
              f"{counts['false_positives']} | {counts['id_switches']} ({counts['swaps']}) | "
              f"{counts['mota']:.3f} | {counts['motp']:.2f} m |", ""]
     lines.append("Track ids per person, in order: " + "; ".join(
-        f"{p} {ids}" for p, ids in sorted(ids_of.items())))
+        f"{p} {ids}" for p, ids in sorted(ids_of.items())) + "; tracks that followed two "
+        f"people: {counts['shared_tracks'] or 'none'}")
     for t, person, old, new, swap in switches:
         lines.append(f"- id switch at {(t - t0) / 1e9:.2f} s: {person} {old} -> {new}"
                      + (f" (swap: {new} followed someone else before)" if swap else " (new track)"))
@@ -153,7 +164,8 @@ def main():
             if name.startswith("crossing"):
                 checks = [(counts["mota"] > 0.5,
                            f"MOTA > 0.5 on the crossing (got {counts['mota']:.3f})"),
-                          (counts["swaps"] == 0, "no id passes from one person to another")]
+                          (counts["swaps"] == 0 and not counts["shared_tracks"],
+                           "no id passes from one person to another")]
             else:
                 checks = [(counts["id_switches"] == 0, "no id switch while everyone stands apart"),
                           (all(len(v) == 1 for v in ids_of.values()),
