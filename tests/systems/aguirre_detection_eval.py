@@ -14,10 +14,11 @@ from the robot's centre) is put into the world with the scene's robot pose, and 
 and truth people are paired one to one by scipy.optimize.linear_sum_assignment on their floor
 distance; a pair counts when that distance is at most 0.5 m. Why 0.5 m: a candidate's position
 is the occupancy centroid of the person's visible front, about 0.15 m before the floor centre,
-and 0.25 px of disparity moves a point 0.2 m at 5 m (docs/nodes/people.md); 0.5 m is also less
-than half the spacing of the scenes' people, so one detection cannot fit two. The head boxes are
-not part of the rule (the candidate's box is a head region of fixed metric size, 0.2 x 0.25 m,
-not the head's outline); their IoU with the truth head box is reported for the matched pairs.
+and 0.25 px of disparity moves a point 0.2 m at 5 m (docs/nodes/people.md); the pairing is one
+to one, so where two people pass 0.6 m apart a detection still counts for one only. The head
+boxes are not part of the rule (the candidate's box is a head region of fixed metric size,
+0.2 x 0.25 m, not the head's outline); their IoU with the truth head box is reported for the
+matched pairs.
 
 Figures, for the candidates of the plan view and for the face-confirmed ones (face = 1):
 - precision = matched detections / detections (a detection matched to any visible person,
