@@ -8,7 +8,7 @@
    of the frames, and the room of the accepted frames (voted, not rejected) on at least 0.85
    (measured: 0.93 and 0.98 here; 0.82 and 0.87 over the whole tour, docs/systems.md: this part
    is a fair one, the floors leave room for small changes of the models).
-2. apartment_person.yaml from 4 to 16 s (the resident 1.4 m in front of the robot in the living
+2. apartment_person.yaml from 4 to 16 s (the resident 1.3 m in front of the robot in the living
    room, then ahead of it through the door), the threshold scheme (margin < 0): frames are
    rejected while she is in view, active_view sends pan commands, the pan-tilt state reaches
    the commanded pans, and the video shows it: its frames equal those of the same run with
