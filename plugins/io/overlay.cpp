@@ -1,9 +1,11 @@
 // saccade.io.overlay — renders what a pipeline found onto its camera image, for viewing and
 // recording: a GRAY32F map (saliency, attention) blended as a heat map, then boxes or ellipses,
-// ids, labels and scores of objects, and bars for numeric attributes (attention, interest).
+// ids, labels and scores of objects, bars for numeric attributes (attention, interest), and
+// caption lines top-left (texts and named values of the frame: a room label, a verdict, a state).
 //
-// Ports: in `image` (GRAY8, BGR8, RGB8), in `objects` (optional), in `map` (GRAY32F, optional)
-//        → out `rendered` (BGR8, the input's size).
+// Ports: in `image` (GRAY8, BGR8, RGB8), in `objects` (optional), in `map` (GRAY32F, optional),
+//        in `caption`, `caption2` (text, optional), in `values`, `values2`, `values3` (vector,
+//        optional) → out `rendered` (BGR8, the input's size).
 // Params:
 //   alpha       float 0..1 (default 0.5): heat map weight, out = (1-alpha)·image + alpha·color
 //   colormap    enum jet|turbo|inferno|viridis|hot (default jet), cv::applyColorMap's maps
@@ -20,6 +22,20 @@
 //               (at most 8 distinct names of at most 31 bytes)
 //   bar_range   float list of 2 (default 0, 1): the values of an empty and a full bar
 //   bar_length  int 4..1000 px (default 40), bar_height int 1..100 px (default 4)
+//   caption_prefix, caption2_prefix  string (default ""): written before each line of the text
+//   value_names string (default "" = all): "name, name, ..." elements of the vectors written
+//               on their value lines (alerts are checked whatever value_names says)
+//   alerts      string (default ""): "name, ..." elements written as the name in capitals, in
+//               alert_color, when their value is nonzero (nothing when 0 or NaN)
+//   caption_scale float 0.1..10 (default 0.5), caption_thickness int 1..10 (default 1)
+//   caption_color, alert_color  float lists of 3 B, G, R (default 255, 255, 255 and 0, 0, 255)
+// Caption lines, top to bottom from the image's top-left corner: each '\n'-separated line of
+// `caption` then of `caption2` (prefixed; empty lines skipped), then per vector `values`,
+// `values2`, `values3` one line "name value  name value" (value printed %.3g, an unnamed
+// element as its value alone, alerts left out) followed by one line per raised alert. Each line
+// sits on a black band: text size (w, h) and baseline b of cv::getTextSize, the band is
+// (0, y) to (w + 3, y + h + b + 3), the text's origin (2, y + 2 + h), the next line at
+// y + h + b + 4. An input without a packet on a frame writes nothing for that frame.
 // Bars: one row per name of `bars`, in that order, for each object that has the attribute with
 // a finite value (an object without it gets no bar for it and the rows below move up): the
 // first round(f·bar_length) pixels of the bar_length x bar_height bar are in `color`, the rest
@@ -38,6 +54,8 @@
 //     plugin: saccade.io.overlay
 //     inputs: { image: camera.image, map: saliency.map, objects: tracker.objects }
 //     params: { alpha: 0.4, colormap: jet, shape: auto, ids: true, bars: "attention, interest" }
+//   (a caption: inputs { caption: places.label, values: reject.rejection },
+//    params { caption_prefix: "room: ", value_names: "rejected", alerts: "rejected" })
 #include "io_support.hpp"
 
 #include <saccade/opencv.hpp>
@@ -62,8 +80,10 @@ std::string trim(const std::string& s) {
   return s.substr(b, s.find_last_not_of(" \t\r\n") - b + 1);
 }
 
-// "attention, interest" -> {"attention", "interest"}; "" -> none.
-std::vector<std::string> parse_bar_names(const std::string& text) {
+// "attention, interest" -> {"attention", "interest"}; "" -> none. Errors name `param` and call
+// a name `what` ("attribute", "element"); at most `most` names.
+std::vector<std::string> parse_names(const std::string& text, const char* param,
+                                     const std::string& what, size_t most) {
   std::vector<std::string> names;
   if (trim(text).empty()) return names;
   std::istringstream in(text);
@@ -72,25 +92,33 @@ std::vector<std::string> parse_bar_names(const std::string& text) {
     ++entry;
     name = trim(name);
     if (name.empty())
-      throw std::invalid_argument("param 'bars': entry " + std::to_string(entry) + " of '" +
-                                  text + "' is empty (expected \"name, name, ...\")");
+      throw std::invalid_argument(std::string("param '") + param + "': entry " +
+                                  std::to_string(entry) + " of '" + text + "' is empty (expected \"name, name, ...\")");
     if (name.size() >= SACCADE_NAME_SIZE)
-      throw std::invalid_argument("param 'bars': attribute '" + name + "' is longer than " +
-                                  std::to_string(SACCADE_NAME_SIZE - 1) +
-                                  " bytes, so no attribute can match it");
+      throw std::invalid_argument(std::string("param '") + param + "': " + what + " '" + name +
+                                  "' is longer than " + std::to_string(SACCADE_NAME_SIZE - 1) +
+                                  " bytes, so no " + what + " can match it");
     if (std::find(names.begin(), names.end(), name) != names.end())
-      throw std::invalid_argument("param 'bars': attribute '" + name + "' twice");
+      throw std::invalid_argument(std::string("param '") + param + "': " + what + " '" + name +
+                                  "' twice");
     names.push_back(name);
   }
   if (text.find_last_not_of(" \t\r\n") != std::string::npos &&
       text[text.find_last_not_of(" \t\r\n")] == ',')
-    throw std::invalid_argument("param 'bars': '" + text + "' ends with an empty entry");
-  if (names.size() > SACCADE_OBJECT_MAX_ATTRIBUTES)
-    throw std::invalid_argument("param 'bars': " + std::to_string(names.size()) +
-                                " attributes, at most " +
-                                std::to_string(SACCADE_OBJECT_MAX_ATTRIBUTES) +
-                                " (an object holds no more)");
+    throw std::invalid_argument(std::string("param '") + param + "': '" + text +
+                                "' ends with an empty entry");
+  if (names.size() > most)
+    throw std::invalid_argument(std::string("param '") + param + "': " +
+                                std::to_string(names.size()) + " " + what + "s, at most " +
+                                std::to_string(most));
   return names;
+}
+
+// Whether `name` (of at most SACCADE_NAME_SIZE bytes, maybe unterminated) is in `names`.
+bool listed(const std::vector<std::string>& names, const char* name) {
+  for (const std::string& n : names)
+    if (strncmp(n.c_str(), name, SACCADE_NAME_SIZE) == 0) return true;
+  return false;
 }
 
 }  // namespace overlay_detail
@@ -103,7 +131,8 @@ class Overlay : public Node {
     return Description("saccade.io.overlay")
         .name("Overlay renderer")
         .version("1.0.0")
-        .summary("Draws objects and a heat map of a GRAY32F map onto an image (BGR8)")
+        .summary("Draws objects, a heat map of a GRAY32F map and caption lines (texts, named "
+                 "values) onto an image (BGR8)")
         .vendor("Saccade")
         .license("Apache-2.0")
         .tags({"io", "visualization"})
@@ -116,6 +145,17 @@ class Overlay : public Node {
         .input(Port::image("map", {SACCADE_PIXEL_GRAY32F})
                    .optional()
                    .doc("A map (saliency, attention) shown as a heat map; any size."))
+        .input(Port::of("caption", SACCADE_TYPE_TEXT)
+                   .optional()
+                   .doc("Text written top-left, one band per '\\n'-separated line."))
+        .input(Port::of("caption2", SACCADE_TYPE_TEXT)
+                   .optional()
+                   .doc("A second text, written below `caption`."))
+        .input(Port::of("values", SACCADE_TYPE_VECTOR)
+                   .optional()
+                   .doc("A vector written below the captions as one \"name value\" line."))
+        .input(Port::of("values2", SACCADE_TYPE_VECTOR).optional().doc("A second vector."))
+        .input(Port::of("values3", SACCADE_TYPE_VECTOR).optional().doc("A third vector."))
         .output(Port::image("rendered", {SACCADE_PIXEL_BGR8}).doc("The rendered image."))
         .param(Param::Float("alpha", 0.5).range(0.0, 1.0).step(0.05).doc(
             "Heat map weight: out = (1 - alpha) * image + alpha * heat map color."))
@@ -140,7 +180,25 @@ class Overlay : public Node {
                    .count(2, 2)
                    .doc("Values of an empty and a full bar (lo < hi); values beyond are clamped."))
         .param(Param::Int("bar_length", 40).range(4, 1000).unit("px").doc("Full bar length."))
-        .param(Param::Int("bar_height", 4).range(1, 100).unit("px").doc("Bar thickness."));
+        .param(Param::Int("bar_height", 4).range(1, 100).unit("px").doc("Bar thickness."))
+        .param(Param::String("caption_prefix", "").doc("Written before each line of `caption`."))
+        .param(Param::String("caption2_prefix", "").doc("Written before each line of `caption2`."))
+        .param(Param::String("value_names", "").doc(
+            "Vector elements to write, \"name, name\"; empty = all."))
+        .param(Param::String("alerts", "").doc(
+            "Vector elements written as their name in capitals, on a line of their own in "
+            "alert_color, when nonzero; nothing when 0 or NaN."))
+        .param(Param::Float("caption_scale", 0.5).range(0.1, 10.0).doc("Caption text size."))
+        .param(Param::Int("caption_thickness", 1).range(1, 10).unit("px").doc(
+            "Caption stroke thickness."))
+        .param(Param::FloatList("caption_color", {255.0, 255.0, 255.0})
+                   .count(3, 3)
+                   .range(0.0, 255.0)
+                   .doc("Caption text color, B G R (on black bands)."))
+        .param(Param::FloatList("alert_color", {0.0, 0.0, 255.0})
+                   .count(3, 3)
+                   .range(0.0, 255.0)
+                   .doc("Alert text color, B G R."));
   }
 
   explicit Overlay(const Params& p)
@@ -151,9 +209,16 @@ class Overlay : public Node {
         labels_(p.get_bool("labels")),
         scores_(p.get_bool("scores")),
         font_scale_(p.get_float("font_scale")),
-        bar_names_(overlay_detail::parse_bar_names(p.get_string("bars"))),
+        bar_names_(overlay_detail::parse_names(p.get_string("bars"), "bars", "attribute",
+                                               SACCADE_OBJECT_MAX_ATTRIBUTES)),
         bar_length_(int(p.get_int("bar_length"))),
-        bar_height_(int(p.get_int("bar_height"))) {
+        bar_height_(int(p.get_int("bar_height"))),
+        caption_prefixes_{p.get_string("caption_prefix"), p.get_string("caption2_prefix")},
+        value_names_(overlay_detail::parse_names(p.get_string("value_names"), "value_names",
+                                                 "element", 64)),
+        alerts_(overlay_detail::parse_names(p.get_string("alerts"), "alerts", "element", 64)),
+        caption_scale_(p.get_float("caption_scale")),
+        caption_thickness_(int(p.get_int("caption_thickness"))) {
     const auto range = p.get_list("bar_range");
     bar_lo_ = range[0];
     bar_hi_ = range[1];
@@ -180,6 +245,10 @@ class Overlay : public Node {
     bar_texts_.resize(bar_names_.size());
     for (auto& t : bar_texts_) t.reserve(96);
     bar_values_.resize(bar_names_.size());
+    const auto cc = p.get_list("caption_color"), ac = p.get_list("alert_color");
+    caption_color_ = cv::Scalar(cc[0], cc[1], cc[2]);
+    alert_color_ = cv::Scalar(ac[0], ac[1], ac[2]);
+    line_.reserve(256);
   }
 
   void process(Context& ctx) {
@@ -195,6 +264,14 @@ class Overlay : public Node {
     }
     if (ctx.has("map")) blend_map(ctx.image("map"), dst);
     if (ctx.has("objects")) draw_objects(ctx.input("objects").latest().objects(), dst);
+    int caption_y = 0;
+    static const char* const kCaptions[2] = {"caption", "caption2"};
+    for (int c = 0; c < 2; ++c)
+      if (ctx.has(kCaptions[c]))
+        draw_caption_text(ctx.input(kCaptions[c]).latest().text(), caption_prefixes_[c],
+                          caption_y, dst);
+    for (const char* port : {"values", "values2", "values3"})
+      if (ctx.has(port)) draw_caption_values(ctx.input(port).latest().vector(), caption_y, dst);
     if (!same_buffer(dst, out))
       throw Error(SACCADE_ERROR_INTERNAL, "overlay: drawing reallocated the output");
   }
@@ -324,6 +401,67 @@ class Overlay : public Node {
     }
   }
 
+  // One caption line on its black band at `y`, which moves below it.
+  void draw_caption_line(const std::string& line, const cv::Scalar& color, int& y,
+                         cv::Mat& dst) const {
+    int baseline = 0;
+    const cv::Size size = cv::getTextSize(line, cv::FONT_HERSHEY_SIMPLEX, caption_scale_,
+                                          caption_thickness_, &baseline);
+    cv::rectangle(dst, cv::Point(0, y), cv::Point(size.width + 3, y + size.height + baseline + 3),
+                  cv::Scalar(0, 0, 0), cv::FILLED, cv::LINE_8);
+    cv::putText(dst, line, cv::Point(2, y + 2 + size.height), cv::FONT_HERSHEY_SIMPLEX,
+                caption_scale_, color, caption_thickness_, cv::LINE_8);
+    y += size.height + baseline + 4;
+  }
+
+  // Each non-empty line of `text` (a trailing '\r' dropped), after `prefix`.
+  void draw_caption_text(const saccade_text_t& text, const std::string& prefix, int& y,
+                         cv::Mat& dst) {
+    const char* data = text.data ? text.data : "";
+    const size_t length = text.data ? text.length : 0;
+    for (size_t begin = 0; begin < length;) {
+      const void* found = std::memchr(data + begin, '\n', length - begin);
+      const size_t end = found ? size_t(static_cast<const char*>(found) - data) : length;
+      size_t stop = end;
+      if (stop > begin && data[stop - 1] == '\r') --stop;
+      if (stop > begin) {
+        line_.assign(prefix);
+        line_.append(data + begin, stop - begin);
+        draw_caption_line(line_, caption_color_, y, dst);
+      }
+      begin = end + 1;
+    }
+  }
+
+  // One "name value  name value" line of the selected, non-alert elements, then one line per
+  // raised alert.
+  void draw_caption_values(const saccade_vector_t& v, int& y, cv::Mat& dst) {
+    const auto name_of = [&](uint32_t i) -> const char* {
+      return v.names ? v.names + size_t(i) * SACCADE_NAME_SIZE : "";
+    };
+    line_.clear();
+    for (uint32_t i = 0; i < v.count && v.data; ++i) {
+      const char* name = name_of(i);
+      if (!value_names_.empty() && !overlay_detail::listed(value_names_, name)) continue;
+      if (overlay_detail::listed(alerts_, name)) continue;
+      char buffer[SACCADE_NAME_SIZE + 48];
+      const int name_len = int(strnlen(name, SACCADE_NAME_SIZE));
+      std::snprintf(buffer, sizeof buffer, "%s%.*s%s%.3g", line_.empty() ? "" : "  ", name_len,
+                    name, name_len > 0 ? " " : "", double(v.data[i]));
+      line_.append(buffer);
+    }
+    if (!line_.empty()) draw_caption_line(line_, caption_color_, y, dst);
+    for (uint32_t i = 0; i < v.count && v.data; ++i) {
+      const char* name = name_of(i);
+      if (!overlay_detail::listed(alerts_, name)) continue;
+      if (!std::isfinite(v.data[i]) || v.data[i] == 0.0f) continue;
+      line_.assign(name, strnlen(name, SACCADE_NAME_SIZE));
+      for (char& ch : line_)
+        if (ch >= 'a' && ch <= 'z') ch = char(ch - 'a' + 'A');
+      draw_caption_line(line_, alert_color_, y, dst);
+    }
+  }
+
   bool wants_ellipse(const saccade_object_t& o) const {
     if (shape_ == "box") return false;
     if (shape_ == "ellipse") return true;
@@ -373,6 +511,12 @@ class Overlay : public Node {
   std::array<cv::Vec3b, 256> palette_;  // color of each heat level
   cv::Mat scaled_, resized_;
   std::string text_;
+  std::string caption_prefixes_[2];
+  std::vector<std::string> value_names_, alerts_;
+  double caption_scale_;
+  int caption_thickness_;
+  cv::Scalar caption_color_, alert_color_;
+  std::string line_;  // the caption line being drawn
 };
 
 }  // namespace

@@ -391,3 +391,140 @@ TEST_CASE("overlay: bad bars and bar_range params are refused at create, naming 
                  "param 'bar_range': [0.5, 0.5] must be"));
   CHECK(h.create_error(kOverlayId, {{"bars", " attention , interest "}}).empty());
 }
+
+namespace {
+// A vector packet with element names (`names` empty = unnamed).
+PacketRef named_values(Harness& h, const std::vector<std::pair<const char*, float>>& elements,
+                       bool with_names = true) {
+  PacketRef p = h.packets->vector(h.next_pool++, uint32_t(elements.size()), with_names);
+  saccade_vector_t& v = *p.vector();
+  for (size_t i = 0; i < elements.size(); ++i) {
+    v.data[i] = elements[i].second;
+    if (with_names) std::snprintf(v.names + i * SACCADE_NAME_SIZE, SACCADE_NAME_SIZE, "%s",
+                                  elements[i].first);
+  }
+  return p;
+}
+
+// The caption layout written independently: each line on a black band, next line below it.
+void expected_caption_line(cv::Mat& e, const std::string& line, cv::Scalar color, int& y,
+                           double scale = 0.5, int thickness = 1) {
+  int baseline = 0;
+  const cv::Size s = cv::getTextSize(line, cv::FONT_HERSHEY_SIMPLEX, scale, thickness, &baseline);
+  cv::rectangle(e, {0, y}, {s.width + 3, y + s.height + baseline + 3}, cv::Scalar(0, 0, 0),
+                cv::FILLED, cv::LINE_8);
+  cv::putText(e, line, {2, y + 2 + s.height}, cv::FONT_HERSHEY_SIMPLEX, scale, color, thickness,
+              cv::LINE_8);
+  y += s.height + baseline + 4;
+}
+
+bool same_pixels(const cv::Mat& a, const cv::Mat& b) {
+  cv::Mat diff;
+  cv::absdiff(a, b, diff);
+  return cv::countNonZero(diff.reshape(1)) == 0;
+}
+
+// Inputs: image, objects, map, caption, caption2, values, values2, values3.
+cv::Mat render_caption(Harness& h, const std::map<std::string, std::string>& params,
+                       const cv::Mat& image, std::vector<std::vector<PacketRef>> rest) {
+  auto node = h.make(kOverlayId, params);
+  std::vector<std::vector<PacketRef>> inputs = {{h.image(image, SACCADE_PIXEL_BGR8, 8)}, {}, {}};
+  for (auto& r : rest) inputs.push_back(std::move(r));
+  return mat_of(node->process(inputs, 0).outputs[0]).clone();
+}
+}  // namespace
+
+TEST_CASE("overlay: caption lines are cv::putText's text on black bands, top-left, in order") {
+  Harness h;
+  const cv::Mat gray(120, 200, CV_8UC3, cv::Scalar(90, 90, 90));
+  const cv::Mat m = render_caption(
+      h, {{"caption_prefix", "room: "}, {"caption2_prefix", "frame: "}}, gray,
+      {{h.packets->text(h.next_pool++, "kitchen\r\n\nhall")},
+       {h.packets->text(h.next_pool++, "office")}});
+  cv::Mat e = gray.clone();
+  int y = 0;
+  const cv::Scalar white(255, 255, 255);
+  for (const char* line : {"room: kitchen", "room: hall", "frame: office"})
+    expected_caption_line(e, line, white, y);
+  CHECK(same_pixels(m, e));
+  // Numbers of cv2.getTextSize (Hershey simplex 0.5, thickness 1: height 12, baseline 5):
+  // bands 12 + 5 + 4 = 21 px apart, the third ends at row 62.
+  CHECK(y == 63);
+  CHECK(m.at<cv::Vec3b>(62, 0) == cv::Vec3b(0, 0, 0));
+  CHECK(m.at<cv::Vec3b>(63, 0) == cv::Vec3b(90, 90, 90));
+  // white text pixels in each band
+  for (int band = 0; band < 3; ++band) {
+    const cv::Mat rows = m(cv::Rect(0, band * 21, 200, 21));
+    CHECK(cv::countNonZero(rows.reshape(1) == 255) > 20);
+  }
+}
+
+TEST_CASE("overlay: values are 'name value' lines; a raised alert is its name in capitals") {
+  Harness h;
+  const cv::Mat gray(120, 300, CV_8UC3, cv::Scalar(90, 90, 90));
+  const std::map<std::string, std::string> params = {
+      {"value_names", "confidence, c, pan"}, {"alerts", "rejected"}, {"caption_scale", "0.4"}};
+  const auto render = [&](float rejected) {
+    return render_caption(
+        h, params, gray,
+        {{}, {},
+         {named_values(h, {{"confidence", 0.8531f}, {"rejected", rejected}, {"c", -0.25f}})},
+         {named_values(h, {{"state", 2}, {"pan", -30}})},
+         {named_values(h, {{"", 1.5f}, {"", 2}}, false)}});
+  };
+  const cv::Scalar white(255, 255, 255), red(0, 0, 255);
+  cv::Mat e = gray.clone();
+  int y = 0;
+  expected_caption_line(e, "confidence 0.853  c -0.25", white, y, 0.4);
+  expected_caption_line(e, "REJECTED", red, y, 0.4);
+  expected_caption_line(e, "pan -30", white, y, 0.4);
+  // an unnamed element matches no value_names entry: the third vector writes nothing
+  CHECK(same_pixels(render(1.0f), e));
+
+  cv::Mat accepted = gray.clone();
+  y = 0;
+  expected_caption_line(accepted, "confidence 0.853  c -0.25", white, y, 0.4);
+  expected_caption_line(accepted, "pan -30", white, y, 0.4);
+  CHECK(same_pixels(render(0.0f), accepted));
+  CHECK(same_pixels(render(NAN), accepted));
+
+  // Without value_names every element is written, an unnamed one as its value alone.
+  const cv::Mat all = render_caption(h, {}, gray,
+                                     {{}, {}, {named_values(h, {{"", 1.5f}, {"", 2}}, false)},
+                                      {named_values(h, {{"state", 2}, {"attempt", 1}})}});
+  cv::Mat e_all = gray.clone();
+  y = 0;
+  expected_caption_line(e_all, "1.5  2", white, y);
+  expected_caption_line(e_all, "state 2  attempt 1", white, y);
+  CHECK(same_pixels(all, e_all));
+}
+
+TEST_CASE("overlay: without caption or values packets nothing is written") {
+  Harness h;
+  const cv::Mat gray(60, 120, CV_8UC3, cv::Scalar(90, 90, 90));
+  const std::vector<OverlayObject> box = {{3, "chair", {20, 20, 30, 20}, 0.5f, {}}};
+  const std::map<std::string, std::string> params = {
+      {"caption_prefix", "room: "}, {"alerts", "rejected"}, {"value_names", "pan"}};
+  const cv::Mat plain = render_overlay(h, params, gray, box);
+  auto node = h.make(kOverlayId, params);
+  const cv::Mat empty_inputs =
+      mat_of(node->process({{h.image(gray, SACCADE_PIXEL_BGR8, 8)}, {overlay_objects(h, box)}, {},
+                            {}, {}, {}, {}, {}},
+                           0).outputs[0]);
+  CHECK(same_pixels(plain, empty_inputs));
+  // an empty text and an all-zero alert vector write no band either
+  const cv::Mat blank = render_caption(h, params, gray,
+                                       {{h.packets->text(h.next_pool++, "")}, {},
+                                        {named_values(h, {{"rejected", 0}})}});
+  CHECK(same_pixels(blank, gray));
+}
+
+TEST_CASE("overlay: bad value_names and alerts are refused at create, naming them") {
+  Harness h;
+  CHECK(contains(h.create_error(kOverlayId, {{"value_names", "pan,,tilt"}}),
+                 "param 'value_names': entry 2 of 'pan,,tilt' is empty"));
+  CHECK(contains(h.create_error(kOverlayId, {{"alerts", "rejected, rejected"}}),
+                 "param 'alerts': element 'rejected' twice"));
+  CHECK(h.create_error(kOverlayId, {{"value_names", "pan, tilt"}, {"alerts", "rejected"}})
+            .empty());
+}
