@@ -417,6 +417,21 @@ bool near_a_room(const sim::Scene& scene, const sim::Vec2& p) {
   });
 }
 
+// A robot path segment faster than a robot drives (docs/scenes.md: a "cut", e.g. between the
+// viewpoints of a training tour) is not a drive: its frames are not meant to be used, so the
+// robot's clearance is not checked on it.
+constexpr double kRobotCutSpeed = 3.0;  // m/s; a robot base drives at most about 1 m/s
+bool in_robot_cut(const sim::Scene& scene, double t) {
+  const auto& path = scene.robot.path;
+  for (size_t k = 0; k + 1 < path.size(); ++k) {
+    if (t < path[k].t || t > path[k + 1].t) continue;
+    const double dt = path[k + 1].t - path[k].t;
+    if (dt > 0 && (path[k + 1].position - path[k].position).norm() / dt > kRobotCutSpeed)
+      return true;
+  }
+  return false;
+}
+
 TEST_CASE("every scene in configs/scenes loads") {
   const fs::path dir = fs::path(SACCADE_SOURCE_DIR) / "configs" / "scenes";
   std::vector<fs::path> files;
@@ -437,8 +452,10 @@ TEST_CASE("every scene in configs/scenes loads") {
       const sim::Vec2 robot = sim::robot_at(scene, t).translation().head<2>();
       const auto [robot_gap, robot_obstacle] = clearance(scene, robot);
       CAPTURE(robot_obstacle);
-      CHECK(robot_gap >= 0.25);
-      CHECK(near_a_room(scene, robot));
+      if (!in_robot_cut(scene, t)) {
+        CHECK(robot_gap >= 0.25);
+        CHECK(near_a_room(scene, robot));
+      }
       for (const auto& person : scene.people) {
         const auto state = sim::person_at(scene, person, t);
         if (state.sitting) continue;
