@@ -31,8 +31,11 @@
 #                   docs/drivers.md)
 #   biron_places.avi  the camera's view with the truth's objects in it (furniture and people:
 #                   boxes, labels, visibility), where active vision's pans show as the view
-#                   turning away; the room itself is not drawn (saccade.io.overlay has no text
-#                   input): it is in rooms.jsonl
+#                   turning away; top-left, on black bands: "voted: ROOM" (the vote's room,
+#                   before rejection), "frame: ROOM" (the single frame's), "confidence C"
+#                   (vote.jsonl's), REJECTED in red on rejected frames, and "state S attempt A
+#                   pan P" (look.jsonl's; state 0 idle, 1 moving, 2 judging, 3 accepted,
+#                   4 gave_up)
 #
 # Switches (`--set NODE.PARAM=VALUE`):
 #   rejection scheme, the simple one (Table 1's "H < 0": margin below t_max):
@@ -105,7 +108,22 @@ nodes:
     inputs:
       image: ptu.image
       objects: { from: ptu.truth_objects, sync: exact }
-    params: { labels: true, scores: true, color: [0, 200, 255], thickness: 1, font_scale: 0.4 }
+      caption: { from: vote.voted, sync: exact }
+      caption2: { from: places.label, sync: exact }
+      values: { from: vote.agreement, sync: exact }
+      values2: { from: reject.rejection, sync: exact }
+      values3: { from: look.status, sync: exact }
+    params:
+      labels: true
+      scores: true
+      color: [0, 200, 255]
+      thickness: 1
+      font_scale: 0.4
+      caption_prefix: "voted: "
+      caption2_prefix: "frame: "
+      value_names: "confidence, state, attempt, pan"
+      alerts: rejected
+      caption_scale: 0.4
   video:
     plugin: saccade.io.video_writer
     inputs: { image: view.rendered }
