@@ -105,7 +105,9 @@ set_tests_properties(bench.aguirre.smoke PROPERTIES TIMEOUT 600)
 
 # System 4 (gist place recognition) micro-benchmark: saccade.features.gist and
 # saccade.classify.adaboost through the plugin ABI at 320x240 and 640x480, all 1196 features and
-# a 4-class, 50-round model's 200 (google-benchmark; `bench_gist` runs it).
+# a model's selected ones: the trained place model on frames the pan-tilt sim renders of the
+# apartment tour, with the rest of biron_places.yaml's chain (majority_vote, reject,
+# active_view), and a synthetic 200-feature model (google-benchmark; `bench_gist` runs it).
 find_package(benchmark QUIET)
 if(benchmark_FOUND)
   add_executable(saccade_bench_gist ${CMAKE_CURRENT_SOURCE_DIR}/gist_bench.cpp
@@ -115,8 +117,13 @@ if(benchmark_FOUND)
                         benchmark::benchmark)
   target_compile_definitions(saccade_bench_gist PRIVATE
     SACCADE_FEATURES_PLUGIN="$<TARGET_FILE:saccade_features>"
-    SACCADE_CLASSIFY_PLUGIN="$<TARGET_FILE:saccade_classify>")
-  add_dependencies(saccade_bench_gist saccade_features saccade_classify)
+    SACCADE_CLASSIFY_PLUGIN="$<TARGET_FILE:saccade_classify>"
+    SACCADE_DRIVERS_PLUGIN="$<TARGET_FILE:saccade_drivers>"
+    SACCADE_FILTER_PLUGIN="$<TARGET_FILE:saccade_filter>"
+    SACCADE_CONTROL_PLUGIN="$<TARGET_FILE:saccade_control>"
+    SACCADE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  add_dependencies(saccade_bench_gist saccade_features saccade_classify saccade_drivers
+                   saccade_filter saccade_control)
   add_custom_target(bench_gist
     COMMAND saccade_bench_gist
     DEPENDS saccade_bench_gist
