@@ -68,10 +68,12 @@ def parse_args():
     a.add_argument("--recording", help="use (or make, if absent) the recordings in this folder "
                                        "instead of a temporary one")
     a.add_argument("--smoke", action="store_true",
-                   help="few frames; check that the figures are printed (no timing checks)")
+                   help="few frames of the 3-person scene (unless --people is given); check that the figures are printed (no timing checks)")
     args = a.parse_args()
     if args.smoke:
         args.seconds, args.frames, args.repeat = 0.7, 21, 1
+        if args.people == "1,3,5":  # one scene shows the tools run; three only cost time
+            args.people = "3"
     try:
         args.people = [int(n) for n in args.people.split(",")]
     except ValueError:
