@@ -19,6 +19,11 @@
 //   min_neighbors int 0..100 (default 3): detectMultiScale's minNeighbors (grouping threshold)
 //   min_size      int px 0..4096 (default 0 = the cascade's window): smallest face, image pixels
 //   max_size      int px 0..4096 (default 0 = no limit): largest face, image pixels
+//   face_size     float list [lo, hi], each 0..1, lo < hi (default [0, 1] = no limit): face
+//                 sizes searched, as fractions of the searched image's width (the widened and
+//                 scaled region; the whole image without candidates), on top of min_size /
+//                 max_size. The region is the expected head area, so a face is a known
+//                 fraction of it: skipping the small windows, which cost the most, saves time
 //   margin        float 0..2 (default 0.2): each region is widened by this fraction of its width
 //                 (height) on the left and right (top and bottom) before the search, since the
 //                 head region comes from noisy stereo
@@ -98,6 +103,12 @@ class Cascade : public Node {
                    .range(0, 4096)
                    .unit("px")
                    .doc("Largest face in image pixels; 0 = no limit."))
+        .param(Param::FloatList("face_size", {0.0, 1.0})
+                   .range(0.0, 1.0)
+                   .count(2, 2)
+                   .doc("[lo, hi]: sizes of the faces searched, as fractions of the searched "
+                        "image's width (the widened, scaled region), on top of min_size and "
+                        "max_size; [0, 1] = no limit."))
         .param(Param::Float("margin", 0.2)
                    .range(0.0, 2.0)
                    .step(0.05)
@@ -121,6 +132,7 @@ class Cascade : public Node {
         min_neighbors_(static_cast<int>(p.get_int("min_neighbors"))),
         min_size_(static_cast<int>(p.get_int("min_size"))),
         max_size_(static_cast<int>(p.get_int("max_size"))),
+        face_size_(p.get_list("face_size")),
         margin_(p.get_float("margin")),
         min_region_(static_cast<int>(p.get_int("min_region"))),
         keep_confirmed_(p.get_enum_label("keep") == "confirmed"),
@@ -129,6 +141,10 @@ class Cascade : public Node {
       throw std::invalid_argument("param 'max_size' = " + std::to_string(max_size_) +
                                   " is below param 'min_size' = " + std::to_string(min_size_) +
                                   " (0 = no limit)");
+    if (face_size_.size() != 2 || !(face_size_[0] < face_size_[1]))
+      throw std::invalid_argument("param 'face_size': expected [lo, hi] with 0 <= lo < hi <= 1 "
+                                  "(fractions of the searched width), got " +
+                                  list_text(face_size_));
     if (model_.empty()) throw std::invalid_argument("param 'model': empty path");
     if (!std::filesystem::is_regular_file(model_))
       throw Error(SACCADE_ERROR_IO, "param 'model': no file '" + model_ +
@@ -198,12 +214,24 @@ class Cascade : public Node {
     gray_ = gray_storage_;
   }
 
+  static std::string list_text(const std::vector<double>& v) {
+    std::string text = "[";
+    for (size_t k = 0; k < v.size(); ++k) text += (k ? ", " : "") + std::to_string(v[k]);
+    return text + "]";
+  }
+
   // Runs the cascade on `image`, a view scaled by `scale` from the camera image; faces_ in the
   // scaled view's pixels.
   void detect(const cv::Mat& image, double scale) {
     faces_.clear();
-    const int lo = static_cast<int>(std::lround(min_size_ * scale));
-    const int hi = max_size_ > 0 ? static_cast<int>(std::lround(max_size_ * scale)) : 0;
+    int lo = static_cast<int>(std::lround(min_size_ * scale));
+    int hi = max_size_ > 0 ? static_cast<int>(std::lround(max_size_ * scale)) : 0;
+    // face_size on top; hi = 1 is no limit (a window never exceeds the image).
+    lo = std::max(lo, static_cast<int>(std::ceil(face_size_[0] * image.cols)));
+    if (face_size_[1] < 1.0) {
+      const int frac_hi = std::max(1, static_cast<int>(std::floor(face_size_[1] * image.cols)));
+      hi = hi > 0 ? std::min(hi, frac_hi) : frac_hi;
+    }
     cascade_.detectMultiScale(image, faces_, scale_factor_, min_neighbors_, 0, cv::Size(lo, lo),
                               cv::Size(hi, hi));
   }
@@ -259,6 +287,7 @@ class Cascade : public Node {
   std::string model_;
   double scale_factor_;
   int min_neighbors_, min_size_, max_size_;
+  std::vector<double> face_size_;  // [lo, hi], fractions of the searched width
   double margin_;
   int min_region_;
   bool keep_confirmed_, face_box_;

@@ -172,6 +172,79 @@ TEST_CASE("cascade: margin and min_region: the widened region, scaled up, as det
   CHECK(o.box[3] == float(std::lround(best.height / s)));
 }
 
+TEST_CASE("cascade: face_size limits detectMultiScale's sizes to fractions of the region") {
+  if (!have_cascade()) return;
+  const Render r = render_person(2.0, kPi, 320, 240, 66.0);
+  REQUIRE(r.head.area() > 0);
+  cv::Mat gray;
+  cv::cvtColor(r.color, gray, cv::COLOR_BGR2GRAY);
+  // The documented rule: the region widened by 20 % on every side, its smaller side scaled to
+  // 96, then minSize = ceil(lo * width), maxSize = floor(hi * width) of the scaled region.
+  const cv::Rect region =
+      cv::Rect(cv::Point(int(std::floor(r.head.x - 0.2 * r.head.width)),
+                         int(std::floor(r.head.y - 0.2 * r.head.height))),
+               cv::Point(int(std::ceil(r.head.x + 1.2 * r.head.width)),
+                         int(std::ceil(r.head.y + 1.2 * r.head.height)))) &
+      cv::Rect(0, 0, 320, 240);
+  const double s = 96.0 / std::min(region.width, region.height);
+  REQUIRE(s > 1);
+  cv::Mat scaled;
+  cv::resize(gray(region), scaled,
+             cv::Size(int(std::lround(region.width * s)), int(std::lround(region.height * s))), 0,
+             0, cv::INTER_LINEAR);
+  std::vector<cv::Rect> all;
+  reference_cascade().detectMultiScale(scaled, all, 1.1, 3);
+  REQUIRE(!all.empty());
+  const auto largest = [](const std::vector<cv::Rect>& faces) {
+    return *std::max_element(faces.begin(), faces.end(),
+                             [](const cv::Rect& a, const cv::Rect& b) {
+                               return a.area() < b.area();
+                             });
+  };
+  const int face_width = largest(all).width;
+
+  Harness h;
+  auto boxes = [&] {
+    return h.objects({{"person", float(r.head.x), float(r.head.y), float(r.head.width),
+                       float(r.head.height)}});
+  };
+  // A band around the face's size, one that keeps only smaller windows and one of larger ones.
+  const double width = scaled.cols;
+  const double near_lo = 0.7 * face_width / width;
+  const double near_hi = std::min(1.0, 1.3 * face_width / width);
+  const double below_hi = 0.8 * face_width / width;
+  const double above_lo = std::min(0.99, 1.3 * face_width / width);
+  for (auto [lo, hi] : {std::pair{0.0, 1.0}, std::pair{near_lo, near_hi},
+                        std::pair{0.0, below_hi}, std::pair{above_lo, 1.0}}) {
+    CAPTURE(lo);
+    CAPTURE(hi);
+    std::vector<cv::Rect> faces;
+    const int min_size = int(std::ceil(lo * width));
+    const int max_size = hi < 1.0 ? int(std::floor(hi * width)) : 0;
+    reference_cascade().detectMultiScale(scaled, faces, 1.1, 3, 0, cv::Size(min_size, min_size),
+                                         cv::Size(max_size, max_size));
+    auto node = h.make(kId, {{"margin", "0.2"}, {"min_region", "96"}, {"box", "face"},
+                             {"face_size", "[" + std::to_string(lo) + ", " +
+                                               std::to_string(hi) + "]"}});
+    auto out = h.run(*node, {h.image(r.color, SACCADE_PIXEL_BGR8), boxes()});
+    REQUIRE(out[0].objects()->count == 1);
+    const saccade_object_t& o = item(out[0], 0);
+    CHECK(attribute(o, "face") == (faces.empty() ? 0 : 1));
+    if (faces.empty()) continue;
+    const cv::Rect best = largest(faces);
+    CHECK(o.box[0] == float(region.x + std::lround(best.x / s)));
+    CHECK(o.box[1] == float(region.y + std::lround(best.y / s)));
+    CHECK(o.box[2] == float(std::lround(best.width / s)));
+    CHECK(o.box[3] == float(std::lround(best.height / s)));
+  }
+  // The band around the face's size still finds it.
+  auto near = h.make(kId, {{"margin", "0.2"}, {"min_region", "96"},
+                           {"face_size", "[" + std::to_string(near_lo) + ", " +
+                                             std::to_string(near_hi) + "]"}});
+  auto near_out = h.run(*near, {h.image(r.color, SACCADE_PIXEL_BGR8), boxes()});
+  CHECK(attribute(item(near_out[0], 0), "face") == 1);
+}
+
 TEST_CASE("cascade: without objects, the whole image gives detectMultiScale's faces") {
   if (!have_cascade()) return;
   const Render r = render_person(1.0, kPi, 640, 480, 58.0);
@@ -254,6 +327,8 @@ TEST_CASE("cascade: bad models, params and inputs are refused with a message") {
   if (!have_cascade()) return;
   CHECK(contains(h.create_error(kId, {{"min_size", "50"}, {"max_size", "40"}}),
                  "param 'max_size' = 40 is below param 'min_size' = 50"));
+  CHECK(contains(h.create_error(kId, {{"face_size", "[0.6, 0.4]"}}),
+                 "param 'face_size': expected [lo, hi] with 0 <= lo < hi <= 1"));
 
   auto node = h.make(kId);
   auto boxes = h.objects({{"person", 0, 0, 10, 10}});
