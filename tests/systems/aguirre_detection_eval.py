@@ -233,10 +233,10 @@ def evaluate(pose, frames):
     return stats, persons
 
 
-def cascade_on(gray, box, cascade, margin=0.2, min_region=64):
-    """OpenCV's cascade on BOX widened and scaled up as saccade.detect.cascade does (margin and
-    min_region of the config's faces node, the node's scale 1.1 and 3 neighbours): True when
-    a face is found."""
+def cascade_on(gray, box, cascade, margin=0.2, min_region=64, face_size=(0.0, 1.0)):
+    """OpenCV's cascade on BOX widened and scaled up as saccade.detect.cascade does (margin,
+    min_region and face_size of the config's faces node, the node's scale 1.1 and 3
+    neighbours): True when a face is found."""
     x, y, w, h = box
     x0 = int(np.clip(math.floor(x - margin * w), 0, gray.shape[1]))
     y0 = int(np.clip(math.floor(y - margin * h), 0, gray.shape[0]))
@@ -250,10 +250,13 @@ def cascade_on(gray, box, cascade, margin=0.2, min_region=64):
         scale = min_region / side
         size = (math.floor(roi.shape[1] * scale + 0.5), math.floor(roi.shape[0] * scale + 0.5))
         roi = cv2.resize(roi, size, interpolation=cv2.INTER_LINEAR)   # lround, as the node
-    return len(cascade.detectMultiScale(roi, 1.1, 3)) > 0
+    lo = math.ceil(face_size[0] * roi.shape[1])
+    hi = max(1, math.floor(face_size[1] * roi.shape[1])) if face_size[1] < 1 else 0
+    return len(cascade.detectMultiScale(roi, 1.1, 3, 0, (lo, lo), (hi, hi))) > 0
 
 
-def cascade_check(pose, frames, work, model=CASCADE, margin=0.2, min_region=64):
+def cascade_check(pose, frames, work, model=CASCADE, margin=0.2, min_region=64,
+                  face_size=(0.0, 1.0)):
     """Per person in full view: frames where OpenCV's cascade finds a face in the truth head
     box (so the face is findable at all), and in the matched candidate's head region; and the
     share of candidates whose face attribute equals OpenCV's result on their region."""
@@ -270,19 +273,28 @@ def cascade_check(pose, frames, work, model=CASCADE, margin=0.2, min_region=64):
         for c in located:
             if "box" in c:
                 total += 1
-                same += (cascade_on(image, c["box"], cascade, margin, min_region)
+                same += (cascade_on(image, c["box"], cascade, margin, min_region,
+                                    face_size)
                          == (c["attributes"]["face"] >= 0.5))
         matched = {j: i for i, j, _ in match(pose, located, people)}
         for j, p in enumerate(people):
             if not in_full_view(p):
                 continue
             row = rows.setdefault(p["id"], [0, 0, 0])
-            row[0] += cascade_on(image, p["head_box"], cascade, margin, min_region)
+            row[0] += cascade_on(image, p["head_box"], cascade, margin, min_region,
+                                 face_size)
             if j in matched and "box" in located[matched[j]]:
                 row[1] += 1
                 row[2] += cascade_on(image, located[matched[j]]["box"], cascade, margin,
-                                     min_region)
+                                     min_region, face_size)
     return rows, same, total
+
+
+def face_size_of(value):
+    """The faces node's face_size, from the config (a list) or a --set value ("[lo, hi]")."""
+    if isinstance(value, str):
+        value = yaml.safe_load(value)
+    return float(value[0]), float(value[1])
 
 
 def ratio(a, b):
@@ -354,7 +366,8 @@ def main():
                               if v.startswith("faces.")))
             rows, same, total = cascade_check(
                 robot_pose(scene), frames, folder, faces.get("model", CASCADE),
-                float(faces.get("margin", 0.2)), int(faces.get("min_region", 64)))
+                float(faces.get("margin", 0.2)), int(faces.get("min_region", 64)),
+                face_size_of(faces.get("face_size", [0.0, 1.0])))
             block += ("\nOpenCV's cascade (Python, same model and params) on the left images: "
                       f"its result on the candidates' head regions equals the node's face "
                       f"attribute for {same} of {total} candidates.\n\n"
