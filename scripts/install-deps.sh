@@ -25,6 +25,8 @@ packages=(
   python3-scipy python3-sklearn opencv-doc opencv-data
   # System 2: libsvm C-SVC (svm-train/svm-predict are the parity oracle), fuzzylite engine and CLI
   libsvm-dev libsvm-tools libfuzzylite-dev fuzzylite
+  # device backends of the drivers: OpenNI2 (Asus Xtion), libdc1394 (Bumblebee), ALSA (microphones)
+  libopenni2-dev libdc1394-dev libasound2-dev
 )
 
 missing=()

@@ -3,7 +3,25 @@
 # backend (recordings: videos, image folders, 16-bit depth PNGs, WAV, PCD, JSON lines). The
 # SICK's PCD files are read by a small reader in sick3d.cpp rather than PCL, to keep PCL's
 # headers and its VTK dependency out of this library (saccade_io_pcl holds the PCL nodes).
+# The `device` backends: device/ holds the transports and wire protocols (saccade_device, no
+# simulator code), emulate/ the protocol emulators (`saccade-emulate`, run by `saccade emulate`)
+# that the device backends are tested against; OpenNI2, libdc1394 and ALSA are the library-backed
+# devices.
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio calib3d)
+pkg_check_modules(OPENNI2 REQUIRED IMPORTED_TARGET libopenni2)
+pkg_check_modules(DC1394 REQUIRED IMPORTED_TARGET libdc1394-2)
+pkg_check_modules(ALSA REQUIRED IMPORTED_TARGET alsa)
+set(_device_libraries PkgConfig::OPENNI2 PkgConfig::DC1394 PkgConfig::ALSA)
+
+file(GLOB _device_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/device/*.cpp)
+list(FILTER _device_sources EXCLUDE REGEX "_test\\.cpp$")
+if(_device_sources)
+  add_library(saccade_device STATIC ${_device_sources})
+  set_target_properties(saccade_device PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  target_link_libraries(saccade_device PUBLIC Saccade::sdk Threads::Threads ${_device_libraries}
+    opencv_core opencv_imgproc opencv_calib3d)
+  list(APPEND _device_libraries saccade_device)
+endif()
 
 set(SACCADE_DRIVER_NODES xtion bumblebee sick3d pantilt)
 set(_driver_sources plugin.cpp)
@@ -12,15 +30,34 @@ foreach(node ${SACCADE_DRIVER_NODES})
 endforeach()
 saccade_add_plugin(NAME saccade_drivers SOURCES ${_driver_sources}
   LIBRARIES saccade_sim opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio
-    opencv_calib3d PkgConfig::SNDFILE nlohmann_json::nlohmann_json)
+    opencv_calib3d PkgConfig::SNDFILE nlohmann_json::nlohmann_json ${_device_libraries})
 set_property(GLOBAL APPEND PROPERTY SACCADE_FIRST_PARTY_PLUGINS saccade_drivers)
+
+file(GLOB _emulate_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/emulate/*.cpp)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/emulate/main.cpp)
+  add_executable(saccade-emulate ${_emulate_sources})
+  target_link_libraries(saccade-emulate PRIVATE saccade_sim ${_device_libraries} CLI11::CLI11
+    opencv_core opencv_imgproc opencv_imgcodecs nlohmann_json::nlohmann_json)
+  install(TARGETS saccade-emulate RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
 
 if(BUILD_TESTING)
   file(GLOB _driver_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
-  add_executable(saccade_drivers_tests ${CMAKE_SOURCE_DIR}/tests/doctest_main.cpp ${_driver_tests})
+  file(GLOB _device_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/device/*_test.cpp)
+  add_executable(saccade_drivers_tests ${CMAKE_SOURCE_DIR}/tests/doctest_main.cpp ${_driver_tests}
+    ${_device_tests})
   target_link_libraries(saccade_drivers_tests PRIVATE saccade_test_harness saccade_sim
     opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio opencv_calib3d PkgConfig::SNDFILE
-    nlohmann_json::nlohmann_json)
+    nlohmann_json::nlohmann_json ${_device_libraries})
+  # The device tests are written with their own file-local names; not batched into unity files.
+  if(_device_tests)
+    set_source_files_properties(${_device_tests} PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+  endif()
+  if(TARGET saccade-emulate)
+    add_dependencies(saccade_drivers_tests saccade-emulate)
+    target_compile_definitions(saccade_drivers_tests PRIVATE
+      SACCADE_EMULATOR="$<TARGET_FILE:saccade-emulate>")
+  endif()
   # The round trip runs `saccade run` with the file writers of saccade_io (and saccade_io_pcl,
   # defined after this folder: checked once every folder is read).
   add_dependencies(saccade_drivers_tests saccade_drivers saccade saccade_io)

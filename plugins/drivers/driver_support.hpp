@@ -39,12 +39,16 @@ inline Param backend_param() {
            "(not available yet in this build).");
 }
 
-// The chosen backend; `device` is refused with the message every driver gives.
-inline Backend read_backend(const Params& p, const std::string& node) {
+// The chosen backend. `device` is refused with the message every driver gives unless the node
+// has a device backend (`device_supported`).
+inline Backend read_backend(const Params& p, const std::string& node, bool device_supported = false) {
   const std::string b = p.get_enum_label("backend");
-  if (b == "device")
-    throw Error(SACCADE_ERROR_UNSUPPORTED,
-                node + ": backend 'device' is not available yet in this build: use sim or file");
+  if (b == "device") {
+    if (!device_supported)
+      throw Error(SACCADE_ERROR_UNSUPPORTED,
+                  node + ": backend 'device' is not available yet in this build: use sim or file");
+    return Backend::device;
+  }
   return b == "file" ? Backend::file : Backend::sim;
 }
 
