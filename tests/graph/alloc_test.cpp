@@ -138,9 +138,11 @@ TEST_CASE("no heap allocation per frame after warm-up: replay, three threads") {
 
 TEST_CASE("live mode allocates only when a burst needs one more pooled buffer") {
   // How many packets are in flight at once depends on thread timing, so a pool may still grow
-  // (a block, its buffer, the pool's lists: at most 4 allocations each); nothing else allocates.
+  // (a block, its buffer, the pool's lists: at most 4 allocations each), and on a loaded machine
+  // a container (the ready queue, a window input's packet list) may reach a new high-water mark
+  // once or twice, each growth doubling it; a per-frame allocation would be 400 over the window.
   const Counts c = allocations_in_steady_state(Mode::live, 2);
-  CHECK(c.heap <= 4 * c.pool_growth);
+  CHECK(c.heap <= 4 * c.pool_growth + 8);
   // Bounded memory: the pools never hold more buffers than the graph can keep alive at once,
   // its queues (4 + 4 + 4 + 16 + 4 = 32 packets) plus one output per port in flight (6), so no
   // timing can make them grow past 38 buffers.
