@@ -12,7 +12,13 @@
 //   void train_fit();
 //   static constexpr uint32_t train_flags = SACCADE_TRAIN_INCREMENTAL;  // optional
 //   static constexpr const char* model_param = "model";                 // optional
-// save and load alone give only the state extension. One macro,
+// save and load alone give only the state extension. A node with health figures (bad
+// telegrams, reconnects) overrides Node::counters(); the layer then offers
+// saccade.ext.counters/1 and `saccade run` prints them:
+//   std::vector<saccade::Counter> counters() const override {   // [any-thread]: read atomics
+//     return {{"bad_crc", bad_crc_.load(), "telegrams dropped for a wrong CRC-16"}};
+//   }
+// One macro,
 //   SACCADE_PLUGIN("my-lib", "1.0.0", MyNode, OtherNode)
 // in one source file of the library defines the exported `saccade_entry`. Libraries with one
 // node per source file use SACCADE_NODE_CLASS in each file and SACCADE_PLUGIN_NODES once.
@@ -891,17 +897,32 @@ class Context {
 // Node: base class with host services
 // ---------------------------------------------------------------------------------------------
 
+// One health figure of a node (saccade.ext.counters/1): a short [a-z0-9_] name unique within
+// the node (at most SACCADE_COUNTER_NAME_SIZE - 1 bytes), the count since create, one line of
+// doc (at most SACCADE_COUNTER_DOC_SIZE - 1 bytes; longer text is cut).
+struct Counter {
+  std::string name;
+  uint64_t value = 0;
+  std::string doc;
+};
+
 class Node {
  public:
   // Picks up the host services of the instance being created.
   Node() : host_(detail::constructing_host) {}
   Node(const Node&) = delete;
   Node& operator=(const Node&) = delete;
+  virtual ~Node() = default;
 
   // Lifecycle defaults; a node defines its own to do something.
   void start() {}
   void stop() {}
   void reset() {}
+
+  // The node's counters, same names in the same order on every call. Called from any thread
+  // while process runs, so a node keeps the values in std::atomic. A node that overrides it
+  // offers saccade.ext.counters/1. [any-thread]
+  virtual std::vector<Counter> counters() const { return {}; }
 
  protected:
   const saccade_host_t* host() const { return host_; }
@@ -1072,6 +1093,11 @@ struct Adapter {
                                              &train_begin, &train_add, &train_fit};
       if (std::strcmp(id, SACCADE_EXT_TRAIN) == 0) return &train;
     }
+    if constexpr (kHasCounters) {
+      static const saccade_ext_counters_t counters{sizeof(saccade_ext_counters_t),
+                                                   &counter_count, &counter_get};
+      if (std::strcmp(id, SACCADE_EXT_COUNTERS) == 0) return &counters;
+    }
     (void)node;
     return nullptr;
   }
@@ -1091,6 +1117,15 @@ struct Adapter {
         t.train_add(ctx, label);
         t.train_fit();
       };
+  // Counters extension, when T overrides Node::counters (otherwise &T::counters is Node's).
+  static constexpr bool overrides_counters() {
+    if constexpr (requires { &T::counters; }) {
+      return !std::is_same_v<decltype(&T::counters), std::vector<Counter> (Node::*)() const>;
+    } else {
+      return false;
+    }
+  }
+  static constexpr bool kHasCounters = overrides_counters();
   static constexpr const char* model_param() {
     if constexpr (requires { T::model_param; }) {
       return T::model_param;
@@ -1165,6 +1200,35 @@ struct Adapter {
   static saccade_status_t train_fit(const saccade_node_t* node) noexcept {
     Instance& i = self(node);
     return guarded(i.host, [&] { return call_status([&] { return i.object->train_fit(); }); });
+  }
+
+  // Counters: no status to return, so a failure (only bad_alloc) reads as "no counter".
+  static uint32_t counter_count(const saccade_node_t* node) noexcept {
+    try {
+      return static_cast<uint32_t>(self(node).object->counters().size());
+    } catch (...) {
+      return 0;
+    }
+  }
+  static bool counter_get(const saccade_node_t* node, uint32_t index,
+                          saccade_counter_t* out) noexcept {
+    if (!out) return false;
+    try {
+      const std::vector<Counter> all = self(node).object->counters();
+      if (index >= all.size()) return false;
+      saccade_counter_t c{};
+      c.value = all[index].value;
+      copy_text(all[index].name, c.name, sizeof c.name);
+      copy_text(all[index].doc, c.doc, sizeof c.doc);
+      *out = c;
+      return true;
+    } catch (...) {
+      return false;
+    }
+  }
+  // Copies at most size - 1 bytes and terminates (the buffer is zeroed by the caller).
+  static void copy_text(const std::string& text, char* buffer, size_t size) {
+    std::memcpy(buffer, text.data(), text.size() < size ? text.size() : size - 1);
   }
 
 };

@@ -31,7 +31,7 @@ extern "C" {
  * ------------------------------------------------------------------------------------------- */
 
 #define SACCADE_ABI_MAJOR 1
-#define SACCADE_ABI_MINOR 2
+#define SACCADE_ABI_MINOR 3
 #define SACCADE_ABI_PATCH 0
 
 typedef struct saccade_version {
@@ -543,10 +543,11 @@ typedef struct saccade_entry {
 SACCADE_EXPORT extern const saccade_entry_t saccade_entry;
 
 /* ---------------------------------------------------------------------------------------------
- * Node extensions (ABI 1.2). A node offers one by returning a pointer to a static struct from
- * saccade_node_t.get_extension; the pointer stays valid until the instance is destroyed. Each
- * struct starts with `struct_size`, so a later revision of the same id may only append members.
- * None of these functions is ever called concurrently with another call on the same instance.
+ * Node extensions (ABI 1.2; counters 1.3). A node offers one by returning a pointer to a static
+ * struct from saccade_node_t.get_extension; the pointer stays valid until the instance is
+ * destroyed. Each struct starts with `struct_size`, so a later revision of the same id may only
+ * append members. Functions tagged [main] are never called concurrently with another call on
+ * the same instance; [any-thread] ones may be.
  * ------------------------------------------------------------------------------------------- */
 
 /* State: the node's trained model as a file. A node whose descriptor has a PATH param that
@@ -614,6 +615,37 @@ typedef struct saccade_ext_train {
    * sets the error message and keeps the previous model. [main] */
   saccade_status_t (*fit)(const saccade_node_t *self);
 } saccade_ext_train_t;
+
+/* Counters: the node's health figures (bad telegrams, dropped frames, reconnects), which the
+ * host reads while the node runs and shows in its run summary. The set of counters and their
+ * order are fixed from create to destroy; only values change. A value counts events since
+ * create: stop, start and reset do not clear it. Values are read without locking the node, so
+ * a value may lag the node by a moment but is never torn (the node keeps atomics). (ABI 1.3) */
+#define SACCADE_EXT_COUNTERS "saccade.ext.counters/1"
+
+#define SACCADE_COUNTER_NAME_SIZE 32
+#define SACCADE_COUNTER_DOC_SIZE 96
+
+typedef struct saccade_counter {
+  uint64_t value;
+  /* Short name, unique within the node, NUL-terminated, made of [a-z0-9_] (e.g. "bad_crc");
+   * the host shows it as "<node>.<name>". */
+  char name[SACCADE_COUNTER_NAME_SIZE];
+  /* One line saying what is counted (e.g. "telegrams dropped for a wrong CRC-16"),
+   * NUL-terminated, may be empty. */
+  char doc[SACCADE_COUNTER_DOC_SIZE];
+} saccade_counter_t;
+
+typedef struct saccade_ext_counters {
+  uint32_t struct_size;
+
+  /* Number of counters; the same for every call on an instance. [any-thread] */
+  uint32_t (*count)(const saccade_node_t *self);
+
+  /* Fills `out` with counter `index` < count and returns true; returns false and leaves `out`
+   * unchanged if `index` >= count or `out` is NULL. [any-thread] */
+  bool (*get)(const saccade_node_t *self, uint32_t index, saccade_counter_t *out);
+} saccade_ext_counters_t;
 
 /* Planned extension ids (defined by later minor versions of this header):
  * "saccade.ext.tunable/1" change TUNABLE params while running
