@@ -993,6 +993,16 @@ saccade_status_t call_status(F&& f) {
   }
 }
 
+// True if T declares its own counters() (otherwise &T::counters names Node's).
+template <class T>
+constexpr bool overrides_counters() {
+  if constexpr (requires { &T::counters; }) {
+    return !std::is_same_v<decltype(&T::counters), std::vector<Counter> (Node::*)() const>;
+  } else {
+    return false;
+  }
+}
+
 template <class T>
 struct Adapter {
   static const Descriptor& descriptor() {
@@ -1117,15 +1127,8 @@ struct Adapter {
         t.train_add(ctx, label);
         t.train_fit();
       };
-  // Counters extension, when T overrides Node::counters (otherwise &T::counters is Node's).
-  static constexpr bool overrides_counters() {
-    if constexpr (requires { &T::counters; }) {
-      return !std::is_same_v<decltype(&T::counters), std::vector<Counter> (Node::*)() const>;
-    } else {
-      return false;
-    }
-  }
-  static constexpr bool kHasCounters = overrides_counters();
+  // Counters extension, when T overrides Node::counters.
+  static constexpr bool kHasCounters = overrides_counters<T>();
   static constexpr const char* model_param() {
     if constexpr (requires { T::model_param; }) {
       return T::model_param;
