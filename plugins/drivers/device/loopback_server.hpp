@@ -51,6 +51,8 @@ class Faults {
   uint64_t random_below(uint64_t bound);
   std::vector<uint8_t> random_bytes(size_t count);
   const FaultSettings& settings() const { return settings_; }
+  void count_reply();  // every reply sent through Connection::reply
+  uint64_t replies() const;
   // "faults injected: garbage 2, truncate 0, late 1, disconnect 1, corrupt_crc 0, error_reply 0"
   std::string summary() const;
 
@@ -59,6 +61,7 @@ class Faults {
   mutable std::mutex mutex_;
   std::mt19937_64 generator_;
   std::array<uint64_t, kFaultKinds> counts_{};
+  uint64_t replies_ = 0;
 };
 
 // Thrown by Connection when the client went away, the server is stopping, or the connection is
