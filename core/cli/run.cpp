@@ -1,7 +1,8 @@
 // The `saccade run` verb: loads a graph config (with --set overrides), runs it with the Runner in
 // replay or live mode, shows a progress line on a terminal, and prints the per-node profile table
-// at the end. SIGINT stops the sources, lets the frames in flight finish, stops (flushes) every
-// node and still prints the table; the exit status is then 0.
+// and the nodes' counters (saccade.ext.counters/1) at the end. SIGINT stops the sources, lets
+// the frames in flight finish, stops (flushes) every node and still prints the table; the exit
+// status is then 0.
 #include "common.hpp"
 #include "graph_run.hpp"
 #include "verbs.hpp"
@@ -50,6 +51,16 @@ std::string seconds_text(double s) {
   else if (s < 3600) std::snprintf(buf, sizeof buf, "%dm%02ds", int(s) / 60, int(s) % 60);
   else std::snprintf(buf, sizeof buf, "%dh%02dm", int(s) / 3600, (int(s) / 60) % 60);
   return buf;
+}
+
+// "counters: sick.bad_crc 3, sick.reconnects 1" over every node offering counters, graph
+// order; "" when none does.
+std::string counters_line(const host::RunProfile& profile) {
+  std::string line;
+  for (const auto& n : profile.nodes)
+    for (const auto& c : n.counters)
+      line += (line.empty() ? "counters: " : ", ") + n.name + "." + c.name + " " + std::to_string(c.value);
+  return line.empty() ? line : line + "\n";
 }
 
 }  // namespace
@@ -128,7 +139,9 @@ void add_run_verb(CLI::App& app) {
       "On a terminal a progress line on stderr shows frames, fps and, with --frames, the time left. "
       "At the end the per-node profile table goes to stdout: calls, mean and 95th-percentile "
       "process time, share of all process time, packets dropped on the node's input edges (live "
-      "mode), and triggers skipped because a required input had nothing. Ctrl-C ends the run "
+      "mode), and triggers skipped because a required input had nothing; then one line "
+      "'counters: NODE.COUNTER VALUE, ...' for the nodes that count events (devices: bad "
+      "telegrams, reconnects). Ctrl-C ends the run "
       "cleanly with exit status 0; a second Ctrl-C kills it. A node error stops the run the same "
       "way, names the node, and exits with 1. Scheduling rules: docs/scheduling.md.\n\n"
       "Examples:\n"
@@ -193,7 +206,7 @@ void add_run_verb(CLI::App& app) {
                     : profile.stopped ? (opts->frames && profile.frames >= opts->frames ? ", --frames reached"
                                                                                         : ", stopped by SIGINT")
                                       : "");
-      std::cout << buf;
+      std::cout << buf << counters_line(profile);
       std::cout.flush();
     }
     if (!failure.empty()) throw Error(failure);

@@ -980,6 +980,7 @@ RunProfile Runner::profile() const {
     p.share = all_ns ? double(p.total_ns) / double(all_ns) : 0;
     for (const RunnerEdge* e : n->in_edges)
       if (e) p.drops += e->drops;
+    p.counters = n->instance->counters();
     r.nodes.push_back(std::move(p));
   }
   for (const auto& e : m.edges) {

@@ -669,6 +669,27 @@ const saccade_ext_state_t* NodeInstance::state_extension() const {
 const saccade_ext_train_t* NodeInstance::train_extension() const {
   return node_extension<saccade_ext_train_t>(node_, SACCADE_EXT_TRAIN);
 }
+const saccade_ext_counters_t* NodeInstance::counters_extension() const {
+  const auto* ext = node_extension<saccade_ext_counters_t>(node_, SACCADE_EXT_COUNTERS);
+  return ext && ext->count && ext->get ? ext : nullptr;
+}
+
+std::vector<NodeInstance::CounterValue> NodeInstance::counters() const {
+  std::vector<CounterValue> all;
+  const saccade_ext_counters_t* ext = counters_extension();
+  if (!ext) return all;
+  // A bound against a corrupt count: real nodes have a handful.
+  const uint32_t count = std::min<uint32_t>(ext->count(node_), 4096);
+  all.reserve(count);
+  for (uint32_t i = 0; i < count; ++i) {
+    saccade_counter_t c{};
+    if (!ext->get(node_, i, &c)) continue;
+    // The plugin should terminate both texts; read no further than the arrays anyway.
+    all.push_back({std::string(c.name, strnlen(c.name, sizeof c.name)), c.value,
+                   std::string(c.doc, strnlen(c.doc, sizeof c.doc))});
+  }
+  return all;
+}
 
 namespace {
 [[noreturn]] void throw_missing(const NodeInstance& node, const char* ext, const char* what) {

@@ -96,9 +96,22 @@ static saccade_status_t node_process(const saccade_node_t *self,
   return args->outputs[0] ? SACCADE_OK : SACCADE_ERROR_OUT_OF_MEMORY;
 }
 static void node_destroy(const saccade_node_t *self) { (void)self; }
+/* saccade.ext.counters/1 from C: one counter, "bad_crc" = 3. */
+static uint32_t counters_count(const saccade_node_t *self) { (void)self; return 1; }
+static bool counters_get(const saccade_node_t *self, uint32_t index, saccade_counter_t *out) {
+  (void)self;
+  if (index >= 1 || out == NULL) return false;
+  memset(out, 0, sizeof *out);
+  out->value = 3;
+  strcpy(out->name, "bad_crc");
+  strcpy(out->doc, "telegrams dropped for a wrong CRC-16");
+  return true;
+}
+static const saccade_ext_counters_t counters_ext = {sizeof(saccade_ext_counters_t),
+                                                    counters_count, counters_get};
 static const void *node_ext(const saccade_node_t *self, const char *id) {
-  (void)self; (void)id;
-  return NULL;
+  (void)self;
+  return strcmp(id, SACCADE_EXT_COUNTERS) == 0 ? (const void *)&counters_ext : NULL;
 }
 
 static const int32_t formats[] = {SACCADE_PIXEL_GRAY8, SACCADE_PIXEL_DEPTH32F};
@@ -171,6 +184,8 @@ int saccade_abi_c_use(void) {
   saccade_process_args_t args;
   const saccade_node_factory_t *fac;
   const saccade_node_t *node;
+  const saccade_ext_counters_t *counters;
+  saccade_counter_t counter;
   saccade_value_t value = {SACCADE_PARAM_ENUM, false, 1, 0.0, "b", NULL, 0};
 
   image.intrinsics = k;
@@ -225,6 +240,12 @@ int saccade_abi_c_use(void) {
   passed += fake_host.resolve_path(&fake_host, "a/b", resolved, sizeof resolved) == SACCADE_OK &&
             fake_host.resolve_path(&fake_host, "too/long/path", resolved, sizeof resolved) ==
                 SACCADE_ERROR_INVALID_ARGUMENT;
+  /* 13: the counters extension (ABI 1.3) through get_extension. */
+  counters = (const saccade_ext_counters_t *)node->get_extension(node, SACCADE_EXT_COUNTERS);
+  passed += counters != NULL && SACCADE_HAS_FIELD(counters, saccade_ext_counters_t, get) &&
+            counters->count(node) == 1 && counters->get(node, 0, &counter) &&
+            counter.value == 3 && strcmp(counter.name, "bad_crc") == 0 &&
+            !counters->get(node, 1, &counter);
   node->stop(node);
   node->reset(node);
   node->destroy(node);

@@ -22,7 +22,7 @@ uint32_t saccade_abi_facts_cxx(const saccade_abi_fact_t **facts);
 /* Exercises every struct from C (static initialisation, SACCADE_HAS_FIELD, calls through the
  * function pointers); returns the number of checks that held, SACCADE_ABI_C_USE_CHECKS if all. */
 int saccade_abi_c_use(void);
-#define SACCADE_ABI_C_USE_CHECKS 12
+#define SACCADE_ABI_C_USE_CHECKS 13
 
 #ifdef __cplusplus
 }
@@ -229,9 +229,19 @@ int saccade_abi_c_use(void);
   SACCADE_ABI_FIELD(saccade_ext_train_t, begin)                                                \
   SACCADE_ABI_FIELD(saccade_ext_train_t, add)                                                  \
   SACCADE_ABI_FIELD(saccade_ext_train_t, fit)                                                  \
+  SACCADE_ABI_SIZE(saccade_counter_t)                                                          \
+  SACCADE_ABI_FIELD(saccade_counter_t, value)                                                  \
+  SACCADE_ABI_FIELD(saccade_counter_t, name)                                                   \
+  SACCADE_ABI_FIELD(saccade_counter_t, doc)                                                    \
+  SACCADE_ABI_SIZE(saccade_ext_counters_t)                                                     \
+  SACCADE_ABI_FIELD(saccade_ext_counters_t, struct_size)                                       \
+  SACCADE_ABI_FIELD(saccade_ext_counters_t, count)                                             \
+  SACCADE_ABI_FIELD(saccade_ext_counters_t, get)                                               \
   SACCADE_ABI_CONST(SACCADE_ABI_MAJOR)                                                         \
   SACCADE_ABI_CONST(SACCADE_ABI_MINOR)                                                         \
   SACCADE_ABI_CONST(SACCADE_TRAIN_INCREMENTAL)                                                 \
+  SACCADE_ABI_CONST(SACCADE_COUNTER_NAME_SIZE)                                                 \
+  SACCADE_ABI_CONST(SACCADE_COUNTER_DOC_SIZE)                                                  \
   SACCADE_ABI_CONST(SACCADE_OK)                                                                \
   SACCADE_ABI_CONST(SACCADE_NO_OUTPUT)                                                         \
   SACCADE_ABI_CONST(SACCADE_END_OF_STREAM)                                                     \

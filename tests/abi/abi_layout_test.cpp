@@ -47,6 +47,12 @@ TEST_CASE("layout matches the hand-computed LP64 values") {
   CHECK(sizeof(saccade_node_t) == 16 + 6 * 8);
   CHECK(offsetof(saccade_entry_t, init) == 32);
   CHECK(sizeof(saccade_entry_t) == 56);
+  // ABI 1.3 counters: value 8, name 32, doc 96; the table: struct_size padded to 8, 2 pointers.
+  CHECK(offsetof(saccade_counter_t, name) == 8);
+  CHECK(offsetof(saccade_counter_t, doc) == 40);
+  CHECK(sizeof(saccade_counter_t) == 136);
+  CHECK(offsetof(saccade_ext_counters_t, count) == 8);
+  CHECK(sizeof(saccade_ext_counters_t) == 24);
 }
 #endif
 

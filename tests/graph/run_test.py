@@ -8,7 +8,8 @@ replayed parallel branches write byte-identical JSON lines with --threads 1 and 
 with a slow sink reports drops in the summary; a delay-1 feedback edge runs and gives the
 expected values while the same loop without the delay is refused as a cycle; SIGINT ends a long
 run with exit 0, the summary, and complete JSON lines; a node error names the node, exits 1 and
-keeps what was written; --frames and --out; saccade bench prints the per-node medians.
+keeps what was written; --frames and --out; saccade bench prints the per-node medians; the
+counters line of a node offering saccade.ext.counters/1, replay and live.
 """
 import json
 import os
@@ -251,6 +252,39 @@ src_ticks = sum(1 for t in ticks if t % period_src == 0 and t // period_src < 30
 row = table_row(r.stdout, "mix0")
 check(row is not None and row[2] == str(src_ticks),
       f"bench: {src_ticks} calls per repetition for mix0: {row}")
+
+# --- counters (saccade.ext.counters/1) ------------------------------------------------------------
+# tally counts the packets it forwards (seen) and those whose value is a multiple of 3: frames
+# 0..11 give seen 12, multiples 4 (0, 3, 6, 9); the counting source offers no counters.
+for mode in ("replay", "live"):
+    write(os.path.join(tmp, f"counters_{mode}.yaml"), f"""saccade: 1
+mode: {mode}
+nodes:
+  src:
+    plugin: test.graph.counter
+    params: {{count: 12, rate_hz: 1000}}
+  tally:
+    plugin: test.graph.tally
+    params: {{every: 3}}
+    inputs: {{in: src.value}}
+""")
+    r = run(["run", os.path.join(tmp, f"counters_{mode}.yaml")])
+    check(r.returncode == 0, f"counters {mode}: exit {r.returncode}: {r.stderr}")
+    out_lines = r.stdout.splitlines()
+    counter_lines = [line for line in out_lines if line.startswith("counters: ")]
+    check(len(counter_lines) == 1 and out_lines and out_lines[-1] == (counter_lines or [""])[0],
+          f"counters {mode}: one counters line, last: {r.stdout}")
+    m = re.fullmatch(r"counters: tally\.seen (\d+), tally\.multiples (\d+)", (counter_lines or [""])[0])
+    check(m is not None, f"counters {mode}: line lists tally.seen and tally.multiples only: {r.stdout}")
+    row = table_row(r.stdout, "tally")
+    if m and row:
+        check(int(m.group(1)) == int(row[2]), f"counters {mode}: seen = the table's calls: {r.stdout}")
+        if mode == "replay":
+            check(m.groups() == ("12", "4"), f"counters replay: seen 12, multiples 4: {r.stdout}")
+r = run(["run", "--quiet", os.path.join(tmp, "counters_replay.yaml")])
+check(r.returncode == 0 and "counters:" not in r.stdout, f"counters --quiet: nothing printed: {r.stdout}")
+r = run(["run", os.path.join(tmp, "branches.yaml"), "--frames", "5"])
+check(r.returncode == 0 and "counters:" not in r.stdout, f"no counters line without counting nodes: {r.stdout}")
 
 if failures:
     print(f"{len(failures)} check(s) failed")

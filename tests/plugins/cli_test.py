@@ -102,7 +102,7 @@ p = run("inspect", "test.valid.filter", "--json", "--plugin-path", PLUGIN_DIR)
 out = json.loads(p.stdout)
 check(out["format"] == "saccade.inspect/1", "inspect --json format")
 check(out["library"] == {"path": os.path.realpath(VALID), "name": "saccade-test-valid",
-                         "version": "2.0.1", "abi_version": "1.2.0"}, f"library: {out['library']}")
+                         "version": "2.0.1", "abi_version": "1.3.0"}, f"library: {out['library']}")
 check(len(out["nodes"]) == 1, "inspect ID shows one node")
 node = out["nodes"][0]
 expected = {"id": "test.valid.filter", "name": "Test filter", "version": "0.1.0-rc.1+build.5",

@@ -3,10 +3,12 @@
 // image per tick; a feedback source (a filter whose only input, a command, comes through a delay
 // edge, so the runner steps it like a source); a vector
 // pass-through, an image forwarder, an adder of two inputs (the second any number of packets), a
-// slow sink, a JSON-lines recording sink and a node failing at a chosen frame. Timestamps of the
+// slow sink, a JSON-lines recording sink, a node failing at a chosen frame and a forwarder
+// offering counters (saccade.ext.counters/1). Timestamps of the
 // sources are start_ns + i * 1e9 / rate_hz, or the host clock when pacing in real time.
 #include <saccade/plugin.hpp>
 
+#include <atomic>
 #include <chrono>
 #include <cinttypes>
 #include <cstdio>
@@ -251,7 +253,39 @@ class FailAt : public saccade::Node {
   int64_t index_ = 0;
 };
 
+// Forwards vectors and counts them: seen = packets since create, multiples = those whose
+// first element is a multiple of `every`. Read through saccade.ext.counters/1.
+class Tally : public saccade::Node {
+ public:
+  static Description describe() {
+    return test_node("test.graph.tally")
+        .summary("forwards and counts")
+        .kind(SACCADE_KIND_FILTER)
+        .flags(SACCADE_NODE_DETERMINISTIC)
+        .input(Port::of("in", SACCADE_TYPE_VECTOR).doc("values"))
+        .output(Port::of("out", SACCADE_TYPE_VECTOR).doc("the same packet"))
+        .param(Param::Int("every", 3).min(1).doc("counted in 'multiples' when in[0] % every == 0"));
+  }
+  explicit Tally(const Params& p) : every_(p.get_int("every")) {}
+  void process(Context& ctx) {
+    const saccade::Packet p = ctx.input("in").latest();
+    seen_.fetch_add(1, std::memory_order_relaxed);
+    const saccade_vector_t& v = p.vector();
+    if (v.count > 0 && int64_t(v.data[0]) % every_ == 0) multiples_.fetch_add(1, std::memory_order_relaxed);
+    ctx.forward("out", p);
+  }
+  std::vector<saccade::Counter> counters() const override {
+    return {{"seen", seen_.load(std::memory_order_relaxed), "packets forwarded since create"},
+            {"multiples", multiples_.load(std::memory_order_relaxed),
+             "packets whose first value is a multiple of 'every'"}};
+  }
+
+ private:
+  int64_t every_;
+  std::atomic<uint64_t> seen_{0}, multiples_{0};
+};
+
 }  // namespace
 
 SACCADE_PLUGIN("test-graph", "1.0.0", Counter, FeedbackSource, Passthrough, ImageForward, Adder,
-               SlowSink, JsonLinesSink, FailAt);
+               SlowSink, JsonLinesSink, FailAt, Tally);

@@ -1,6 +1,7 @@
-// Conformance checks of the node extensions of ABI 1.2: saccade.ext.state/1 (tables complete,
-// bad model files refused with a message) and saccade.ext.train/1 (a session on synthesized
-// samples, then save → load into a fresh instance → the same outputs).
+// Conformance checks of the node extensions: saccade.ext.state/1 (tables complete, bad model
+// files refused with a message) and saccade.ext.train/1 (a session on synthesized samples, then
+// save → load into a fresh instance → the same outputs), ABI 1.2; saccade.ext.counters/1 (count
+// and get consistent, names well formed and unique, out-of-range get refused), ABI 1.3.
 #include "internal.hpp"
 
 #include <unistd.h>
@@ -154,12 +155,107 @@ Verdict extensions_state_train(Context& ctx) {
   return pass("trained on 8 synthesized samples; save → load gives identical outputs");
 }
 
+// The names of every counter, or the first problem found with them ("" in `problem`).
+std::vector<std::string> counter_names(const saccade_ext_counters_t& ext, const saccade_node_t* node,
+                                       std::string& problem) {
+  std::vector<std::string> names;
+  breadcrumb("counters count");
+  const uint32_t count = ext.count(node);
+  if (count > 4096) {
+    problem = "count returned " + std::to_string(count) + " (more than 4096: not a handful of figures)";
+    return names;
+  }
+  for (uint32_t i = 0; i < count; ++i) {
+    saccade_counter_t c;
+    std::memset(&c, 0xff, sizeof c);  // no NUL anywhere unless get writes one
+    breadcrumb("counters get " + std::to_string(i));
+    if (!ext.get(node, i, &c)) {
+      problem = "get(" + std::to_string(i) + ") returned false although count is " + std::to_string(count);
+      return names;
+    }
+    const std::string where = "counter " + std::to_string(i);
+    if (!std::memchr(c.name, '\0', sizeof c.name) || !std::memchr(c.doc, '\0', sizeof c.doc)) {
+      problem = where + ": name or doc is not NUL-terminated within its array";
+      return names;
+    }
+    const std::string name = c.name;
+    if (name.empty()) {
+      problem = where + ": empty name";
+      return names;
+    }
+    for (char ch : name)
+      if (!((ch >= 'a' && ch <= 'z') || (ch >= '0' && ch <= '9') || ch == '_')) {
+        problem = where + ": name '" + name + "' has a character outside [a-z0-9_]";
+        return names;
+      }
+    for (const auto& earlier : names)
+      if (earlier == name) {
+        problem = where + ": name '" + name + "' is used twice";
+        return names;
+      }
+    names.push_back(name);
+  }
+  return names;
+}
+
+Verdict extensions_counters(Context& ctx) {
+  auto info = ctx.node_info();
+  if (!info) throw CheckSkip("the host does not load the library (see library.loads)");
+  const saccade_node_descriptor_t& d = *info->descriptor;
+  auto packets = std::make_shared<PacketFactory>();
+  auto node = make_instance(ctx, packets);
+  const auto* ext = static_cast<const saccade_ext_counters_t*>(raw_extension(*node, SACCADE_EXT_COUNTERS));
+  if (!ext) return skip("the node does not offer " SACCADE_EXT_COUNTERS);
+  if (ext->struct_size < sizeof(saccade_ext_counters_t) || !ext->count || !ext->get)
+    return fail(std::string(SACCADE_EXT_COUNTERS) + " table is incomplete (struct_size " +
+                std::to_string(ext->struct_size) + ", count/get must be set)");
+  const saccade_node_t* raw = node->raw();
+  std::string problem;
+  const std::vector<std::string> names = counter_names(*ext, raw, problem);
+  if (!problem.empty()) return fail(problem);
+
+  // Out of range and NULL: false, the caller's struct untouched.
+  saccade_counter_t sentinel;
+  std::memset(&sentinel, 0x5a, sizeof sentinel);
+  saccade_counter_t probe = sentinel;
+  const uint32_t count = uint32_t(names.size());
+  breadcrumb("counters get out of range");
+  if (ext->get(raw, count, &probe))
+    return fail("get(" + std::to_string(count) + ") returned true with count " + std::to_string(count));
+  if (std::memcmp(&probe, &sentinel, sizeof probe) != 0)
+    return fail("get(" + std::to_string(count) + ") (out of range) wrote into the caller's struct");
+  breadcrumb("counters get with NULL");
+  if (count > 0 && ext->get(raw, 0, nullptr)) return fail("get(0, NULL) returned true");
+
+  // The set stays the same while the node works.
+  std::string worked;
+  if (unsupported_inputs(d).empty()) {
+    breadcrumb("start");
+    node->start();
+    Shape shape;
+    for (int k = 0; k < 3; ++k) call_process(*node, make_inputs(*packets, d, shape, k), 1000 + k, "process");
+    const std::vector<std::string> after = counter_names(*ext, raw, problem);
+    if (!problem.empty()) return fail("after 3 process calls: " + problem);
+    if (after != names)
+      return fail("the counters changed after 3 process calls: [" + join(names, ", ") + "] became [" +
+                  join(after, ", ") + "]; the set must be fixed from create to destroy");
+    breadcrumb("stop");
+    node->stop();
+    worked = ", the same after 3 process calls";
+  }
+  return pass(std::to_string(count) + " counter" + (count == 1 ? "" : "s") + " (" + join(names, ", ") +
+              ")" + worked + "; out-of-range get refused");
+}
+
 }  // namespace
 
 void add_extension_checks(std::vector<CheckDef>& defs) {
   defs.push_back({"extensions.state_train", true,
                   "state/train tables complete, bad model files refused, save → load identical",
                   extensions_state_train});
+  defs.push_back({"extensions.counters", true,
+                  "counters: count/get consistent, names [a-z0-9_] and unique, out-of-range get false",
+                  extensions_counters});
 }
 
 }  // namespace saccade::conformance::detail

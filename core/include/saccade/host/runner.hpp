@@ -51,6 +51,8 @@ struct NodeProfile {
   double share = 0;       // this node's part of the time all nodes spent in process, 0..1
   uint64_t drops = 0;     // packets dropped on this node's input edges
   uint64_t total_ns = 0;  // time spent in process (fast nodes: estimated from sampled calls)
+  // The node's saccade.ext.counters/1 values when profile() was called (empty without them).
+  std::vector<NodeInstance::CounterValue> counters;
 };
 
 struct EdgeProfile {

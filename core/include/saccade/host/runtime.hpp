@@ -168,6 +168,17 @@ class NodeInstance {
   void train_add(const std::vector<std::vector<PacketRef>>& inputs, uint32_t label);
   void train_fit();
 
+  // Extension saccade.ext.counters/1 (ABI 1.3), NULL when the node lacks it or offers a table
+  // smaller than this host's definition. counters() reads every counter now: [any-thread],
+  // also while process runs; empty without the extension.
+  const saccade_ext_counters_t* counters_extension() const;
+  struct CounterValue {
+    std::string name;
+    uint64_t value = 0;
+    std::string doc;
+  };
+  std::vector<CounterValue> counters() const;
+
   const saccade_node_descriptor_t& descriptor() const;
   const std::string& name() const;
   const saccade_node_t* raw() const { return node_; }
