@@ -58,6 +58,7 @@ std::string format_ptu_command(std::string_view mnemonic, std::optional<int64_t>
 struct PtuReply {
   bool ok = false;
   std::string text;
+  size_t skipped = 0;  // bytes before the marker: an echo, or line noise once echo is off
 };
 // The reply in one line, skipping anything before the first '*' or '!' (an echo of the command);
 // nullopt when the line holds neither marker (a banner, an echo alone).
@@ -106,23 +107,30 @@ class PtuCommandSplitter {
   explicit PtuCommandSplitter(size_t max_token = 64) : max_token_(max_token) {}
   void feed(const uint8_t* data, size_t size);
   std::optional<std::string> next_token();
-  void clear() { buffer_.clear(); }
+  void clear() {
+    buffer_.clear();
+    current_ = 0;
+  }
 
  private:
   std::string buffer_;
   size_t max_token_;
+  size_t current_ = 0;  // length of the token being received
 };
 
 // --- client ----------------------------------------------------------------------------------
 
 // A PTU on an open ByteLink. Not thread-safe (one thread talks to the unit; the link's
 // interrupt() may be called from another to unblock it). Link errors (LinkError,
-// LinkInterrupted) pass through; after any exception the caller should reconnect and
-// initialize() again, since a reply may still be on its way.
+// LinkInterrupted) pass through. With `attempts` > 1 a command that times out, is refused or
+// answered unreadably is sent again (every PTU command is idempotent: absolute targets,
+// settings, queries) after the link fell quiet; each such event is counted, and the last
+// failure is thrown. After an exception the caller should reconnect and initialize() again.
 class PtuClient {
  public:
   explicit PtuClient(ByteLink& link,
-                     std::chrono::milliseconds reply_timeout = std::chrono::milliseconds(1000));
+                     std::chrono::milliseconds reply_timeout = std::chrono::milliseconds(1000),
+                     int attempts = 1);
 
   // Echo off (ED), terse feedback (FT), immediate execution (I), then the resolutions (PR, TR)
   // and the position limits (PN, PX, TN, TX). Discards whatever was pending on the link first.
@@ -166,19 +174,37 @@ class PtuClient {
   // Waits for the last position command to finish (A).
   void await(std::chrono::milliseconds timeout = std::chrono::milliseconds(30000));
 
+  // Reads and drops whatever arrives until the link has been quiet for `quiet` (at most four
+  // times that in all): after a timeout, so that a late reply is not taken for the next one.
+  void drain(std::chrono::milliseconds quiet);
+
   ByteLink& link() { return link_; }
+  // Lines that held no reply, and replies with bytes before their marker while echo was off:
+  // what line noise looks like from here.
   uint64_t discarded_lines() const { return discarded_lines_; }
+  uint64_t noisy_replies() const { return noisy_replies_; }
+  // Failed exchanges, including those a later attempt made good.
+  uint64_t timeouts() const { return timeouts_; }
+  uint64_t error_replies() const { return error_replies_; }
+  uint64_t bad_replies() const { return bad_replies_; }
 
  private:
   std::string exchange(const std::string& sent, std::chrono::milliseconds timeout);
+  // exchange() with the retries; `check` throws PtuBadReply for an unreadable reply.
+  template <class Check>
+  std::string exchange_checked(const std::string& sent, std::chrono::milliseconds timeout,
+                               Check&& check);
   std::string where() const;
 
   ByteLink& link_;
   std::chrono::milliseconds reply_timeout_;
+  int attempts_;
   PtuLineSplitter lines_;
   double pan_arcsec_ = kPtu46ArcsecPerCount, tilt_arcsec_ = kPtu46ArcsecPerCount;
   int32_t pan_min_ = 0, pan_max_ = 0, tilt_min_ = 0, tilt_max_ = 0;
-  uint64_t discarded_lines_ = 0;
+  uint64_t discarded_lines_ = 0, noisy_replies_ = 0, timeouts_ = 0, error_replies_ = 0,
+           bad_replies_ = 0;
+  bool echo_off_ = false;  // ED answered: nothing may precede a reply's marker
 };
 
 }  // namespace saccade::device
