@@ -1,7 +1,8 @@
 // Tests of the graph runner on graphs built in code from the test nodes of tests/plugins_graph:
 // sync policies against hand-computed expectations, feedback through a delay edge, cycles
 // refused, thread-count independence of replay, pooled packets after warm-up, live drops with a
-// slow sink, node errors and stopping early.
+// slow sink, node errors and stopping early; node counters (saccade.ext.counters/1).
+#include <saccade/host/params.hpp>
 #include <saccade/host/runner.hpp>
 
 #include <doctest/doctest.h>
@@ -9,6 +10,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -355,4 +357,89 @@ TEST_CASE("runner: graphs that cannot run are refused with the node and port nam
                        GraphError);
   CHECK_THROWS_WITH_AS(add_node(g, graph_registry(), "x", "test.graph.counter", {{"rate_hz", "0"}}),
                        doctest::Contains("node 'x': param 'rate_hz'"), GraphError);
+}
+
+TEST_CASE("counters: saccade.ext.counters/1 through the C ABI (test.graph.tally)") {
+  auto packets = std::make_shared<PacketFactory>();
+  auto tally_info = graph_registry().find("test.graph.tally");
+  REQUIRE(tally_info);
+  ParamValues values(*tally_info->descriptor);
+  REQUIRE(values.set("every", "3") == "");
+  InstanceOptions options;
+  options.name = "tally";
+  NodeInstance tally(tally_info, values.c_values(), packets, options);
+
+  const saccade_ext_counters_t* ext = tally.counters_extension();
+  REQUIRE(ext);
+  CHECK(ext->struct_size >= sizeof(saccade_ext_counters_t));
+  REQUIRE(ext->count(tally.raw()) == 2);
+  saccade_counter_t c;
+  std::memset(&c, 0x5a, sizeof c);
+  REQUIRE(ext->get(tally.raw(), 0, &c));
+  CHECK(std::string(c.name) == "seen");
+  CHECK(c.value == 0);
+  CHECK(std::string(c.doc) == "packets forwarded since create");
+  // Out of range and NULL: false, `out` untouched.
+  std::memset(&c, 0x5a, sizeof c);
+  CHECK_FALSE(ext->get(tally.raw(), 2, &c));
+  CHECK(c.value == 0x5a5a5a5a5a5a5a5aull);
+  CHECK_FALSE(ext->get(tally.raw(), 0, nullptr));
+
+  // Frames 0..4: seen 5; multiples of 3 among them: 0 and 3.
+  tally.start();
+  for (int i = 0; i < 5; ++i) {
+    PacketRef p = packets->vector(1, 1, false);
+    p.vector()->data[0] = float(i);
+    std::vector<std::vector<PacketRef>> in(1);
+    in[0].push_back(p);
+    tally.process(in, i * kMs);
+  }
+  tally.stop();
+  const auto counted = tally.counters();
+  REQUIRE(counted.size() == 2);
+  CHECK(counted[0].name == "seen");
+  CHECK(counted[0].value == 5);
+  CHECK(counted[1].name == "multiples");
+  CHECK(counted[1].value == 2);
+  CHECK(counted[1].doc == "packets whose first value is a multiple of 'every'");
+
+  // A node that does not override counters() does not offer the extension.
+  auto pass_info = graph_registry().find("test.graph.passthrough");
+  REQUIRE(pass_info);
+  ParamValues pass_values(*pass_info->descriptor);
+  NodeInstance pass(pass_info, pass_values.c_values(), packets, options);
+  CHECK(pass.counters_extension() == nullptr);
+  CHECK(pass.raw()->get_extension(pass.raw(), SACCADE_EXT_COUNTERS) == nullptr);
+  CHECK(pass.counters().empty());
+}
+
+TEST_CASE("counters: the run profile carries them, replay and live, counted since create") {
+  for (const Mode mode : {Mode::replay, Mode::live}) {
+    CAPTURE(int(mode));
+    GraphSpec g;
+    g.mode = mode;
+    add_node(g, graph_registry(), "src", "test.graph.counter", {{"count", "10"}, {"rate_hz", "1000"}});
+    add_node(g, graph_registry(), "tally", "test.graph.tally", {{"every", "3"}});
+    add_edge(g, "src.value", "tally.in");
+    Runner runner(std::move(g));
+    runner.run();
+    RunProfile p = runner.profile();
+    CHECK(node_profile(p, "src").counters.empty());
+    const NodeProfile& tally = node_profile(p, "tally");
+    REQUIRE(tally.counters.size() == 2);
+    CHECK(tally.counters[0].name == "seen");
+    CHECK(tally.counters[0].value == tally.calls);
+    if (mode == Mode::replay) {
+      CHECK(tally.counters[0].value == 10);
+      CHECK(tally.counters[1].value == 4);  // 0, 3, 6, 9
+    }
+    // A second run resets the nodes; counters keep counting from create.
+    const uint64_t first_seen = tally.counters[0].value;
+    runner.run();
+    p = runner.profile();
+    const NodeProfile& again = node_profile(p, "tally");
+    REQUIRE(again.counters.size() == 2);
+    CHECK(again.counters[0].value == first_seen + again.calls);
+    if (mode == Mode::replay) CHECK(again.counters[1].value == 8);
+  }
 }
