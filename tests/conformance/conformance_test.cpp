@@ -73,6 +73,8 @@ TEST_CASE("the known-good plugin passes every check") {
       CHECK(contains(x.message, "not counted"));  // sanitizer builds cannot count heap calls
     else if (x.check == "extensions.state_train")  // no model: nothing to save or train
       CHECK((x.outcome == conf::Outcome::skipped && contains(x.message, "neither")));
+    else if (x.check == "extensions.counters")  // no counters
+      CHECK((x.outcome == conf::Outcome::skipped && contains(x.message, "does not offer")));
     else
       CHECK(x.outcome == conf::Outcome::passed);
   }
@@ -95,11 +97,34 @@ TEST_CASE("the known-good source passes every check, skipping those about inputs
       CHECK(contains(x.message, "not counted"));
     } else if (x.check == "extensions.state_train") {
       CHECK((x.outcome == conf::Outcome::skipped && contains(x.message, "neither")));
+    } else if (x.check == "extensions.counters") {
+      CHECK((x.outcome == conf::Outcome::skipped && contains(x.message, "does not offer")));
     } else {
       CHECK(x.outcome == conf::Outcome::passed);
     }
   }
   CHECK_FALSE(conf::has_failures(r));
+}
+
+TEST_CASE("well-formed counters pass extensions.counters; the other checks are unaffected") {
+  const auto& r = validate("conformance_good_counters");
+  const auto& x = result(r, "extensions.counters");
+  CHECK_OUTCOME(x, conf::Outcome::passed);
+  CHECK(contains(x.message, "2 counters (frames, bad_crc), the same after 3 process calls"));
+  CHECK_OUTCOME(result(r, "determinism"), conf::Outcome::passed);
+  CHECK_OUTCOME(result(r, "lifecycle.create_destroy"), conf::Outcome::passed);
+}
+
+TEST_CASE("a counter name used twice fails extensions.counters, naming it") {
+  const auto& x = result(validate("broken_counters_duplicate"), "extensions.counters");
+  CHECK_OUTCOME(x, conf::Outcome::failed);
+  CHECK(contains(x.message, "counter 2: name 'drops' is used twice"));
+}
+
+TEST_CASE("get answering past count fails extensions.counters") {
+  const auto& x = result(validate("broken_counters_out_of_range"), "extensions.counters");
+  CHECK_OUTCOME(x, conf::Outcome::failed);
+  CHECK(contains(x.message, "get(2) returned true with count 2"));
 }
 
 TEST_CASE("NaN in a GRAY32F output fails dataflow.outputs_well_formed with its position") {

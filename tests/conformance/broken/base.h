@@ -123,9 +123,38 @@ static void base_destroy(const saccade_node_t *self) {
   free(s);
 }
 
+/* Optional saccade.ext.counters/1: BROKEN_COUNTER_NAMES lists the names (value k for counter
+ * k); BROKEN_COUNTER_LIMIT, if set, is the first index get refuses (default: their number). */
+#ifdef BROKEN_COUNTER_NAMES
+static const char *const base_counter_names[] = {BROKEN_COUNTER_NAMES};
+#define BASE_COUNTER_COUNT (sizeof base_counter_names / sizeof base_counter_names[0])
+#ifndef BROKEN_COUNTER_LIMIT
+#define BROKEN_COUNTER_LIMIT BASE_COUNTER_COUNT
+#endif
+static uint32_t base_counter_count(const saccade_node_t *self) {
+  (void)self;
+  return (uint32_t)BASE_COUNTER_COUNT;
+}
+static bool base_counter_get(const saccade_node_t *self, uint32_t index, saccade_counter_t *out) {
+  (void)self;
+  if (index >= BROKEN_COUNTER_LIMIT || !out) return false;
+  memset(out, 0, sizeof *out);
+  out->value = index;
+  strncpy(out->name, base_counter_names[index % BASE_COUNTER_COUNT], sizeof out->name - 1);
+  strncpy(out->doc, "a test figure", sizeof out->doc - 1);
+  return true;
+}
+static const saccade_ext_counters_t base_counters = {sizeof(saccade_ext_counters_t),
+                                                     base_counter_count, base_counter_get};
+#endif
+
 static const void *base_node_extension(const saccade_node_t *self, const char *id) {
   (void)self;
+#ifdef BROKEN_COUNTER_NAMES
+  if (strcmp(id, SACCADE_EXT_COUNTERS) == 0) return &base_counters;
+#else
   (void)id;
+#endif
   return NULL;
 }
 
