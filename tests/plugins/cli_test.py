@@ -79,7 +79,7 @@ p = run("inspect", "test.valid.filter", "--plugin-path", PLUGIN_DIR)
 check(p.returncode == 0, f"inspect exit {p.returncode}: {p.stderr}")
 for pattern in [
     r"  File\s+" + re.escape(os.path.realpath(VALID)),
-    r"  Version\s+2\.0\.1", r"  ABI\s+1\.2\.0 \(host 1\.\d+\.\d+\)",
+    r"  Version\s+2\.0\.1", r"  ABI\s+1\.3\.0 \(host 1\.\d+\.\d+\)",
     r"Node test\.valid\.filter", r"  Name\s+Test filter", r"  Version\s+0\.1\.0-rc\.1\+build\.5",
     r"  Summary\s+Blends test frames\.", r"  Vendor\s+Saccade tests", r"  License\s+Apache-2\.0 OR MIT",
     r"  Kind\s+filter", r"  Tags\s+test", r"  Paper\s+Doe and Roe \(2020\), Sec\. 3\.1",
