@@ -36,6 +36,7 @@ int main(int argc, char** argv) {
   saccade::cli::add_run_verb(app);
   saccade::cli::add_bench_verb(app);
   saccade::cli::add_train_verb(app);
+  saccade::cli::add_emulate_verb(app);
 
   // An unknown verb would otherwise be reported as "a subcommand is required".
   if (argc > 1 && argv[1][0] != '-') {

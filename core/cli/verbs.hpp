@@ -17,5 +17,6 @@ void add_graph_verb(CLI::App& app);
 void add_run_verb(CLI::App& app);
 void add_bench_verb(CLI::App& app);
 void add_train_verb(CLI::App& app);
+void add_emulate_verb(CLI::App& app);
 
 }  // namespace saccade::cli
