@@ -15,6 +15,7 @@
 #include <fstream>
 #include <map>
 #include <string>
+#include <thread>
 #include <vector>
 
 using namespace saccade::host;
@@ -411,6 +412,47 @@ TEST_CASE("counters: saccade.ext.counters/1 through the C ABI (test.graph.tally)
   CHECK(pass.counters_extension() == nullptr);
   CHECK(pass.raw()->get_extension(pass.raw(), SACCADE_EXT_COUNTERS) == nullptr);
   CHECK(pass.counters().empty());
+}
+
+TEST_CASE("counters: read from another thread while process runs ([any-thread])") {
+  auto packets = std::make_shared<PacketFactory>();
+  auto tally_info = graph_registry().find("test.graph.tally");
+  REQUIRE(tally_info);
+  ParamValues values(*tally_info->descriptor);
+  InstanceOptions options;
+  options.name = "tally";
+  NodeInstance tally(tally_info, values.c_values(), packets, options);
+  tally.start();
+  constexpr int kFrames = 2000;
+  std::atomic<bool> done{false};
+  std::thread worker([&] {
+    std::vector<std::vector<PacketRef>> in(1);
+    for (int i = 0; i < kFrames; ++i) {
+      PacketRef p = packets->vector(1, 1, false);
+      p.vector()->data[0] = float(i);
+      in[0].assign(1, p);
+      tally.process(in, i * kMs);
+    }
+    done = true;
+  });
+  // The reader sees the same two names every time and values that never go down.
+  uint64_t last_seen = 0, reads = 0;
+  bool consistent = true;
+  do {
+    const auto now = tally.counters();
+    consistent = consistent && now.size() == 2 && now[0].name == "seen" && now[1].name == "multiples" &&
+                 now[0].value >= last_seen && now[1].value <= now[0].value;
+    if (now.size() == 2) last_seen = now[0].value;
+    ++reads;
+  } while (!done);
+  worker.join();
+  tally.stop();
+  CHECK(consistent);
+  CHECK(reads > 0);
+  const auto final_counts = tally.counters();
+  REQUIRE(final_counts.size() == 2);
+  CHECK(final_counts[0].value == kFrames);
+  CHECK(final_counts[1].value == (kFrames + 2) / 3);  // 0, 3, ..., 1998: 667 multiples of 3
 }
 
 TEST_CASE("counters: the run profile carries them, replay and live, counted since create") {
