@@ -265,7 +265,8 @@ class LmsClient {
     Clock::time_point received;
   };
   std::optional<Scan> read_scan(std::chrono::milliseconds timeout);
-  // Reads and discards everything pending on the link now (decoded or not).
+  // Reads and discards everything pending on the link now, including a telegram whose first
+  // bytes are here: read_scan then returns only telegrams that began after the call.
   void drain();
   // Forgets the decoder's state (after reconnecting).
   void reset();
@@ -286,6 +287,7 @@ class LmsClient {
   int tries_;
   TelegramDecoder decoder_;
   std::deque<Scan> scans_;
+  Clock::time_point not_before_{};
   uint64_t timeouts_ = 0, naks_ = 0, bad_values_ = 0;
 };
 

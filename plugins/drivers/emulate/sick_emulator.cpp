@@ -1,0 +1,491 @@
+// `saccade-emulate sick`: a SICK LMS 2xx on a nodding mount. The scanner speaks the LMS 2xx
+// binary telegram protocol on one port (ACK before every reply, NAK for a damaged request; mode
+// changes with the setup password and the baud rates, the variant = angular resolution, status,
+// measured values on request, continuous output of ranges (0xB0) or of ranges + reflectance
+// (0xC4)); the mount's tilt axis speaks the pan-tilt unit's ASCII protocol on a second port
+// (--tilt-listen: TP, TR, TN, TX, TS, A, ED/EE, FT/FV, I, R and the pan commands of a unit whose
+// pan stays at 0). Each slice is rendered by the simulator at the tilt the axis had when its
+// sweep began (the previous slice's send time: the LMS sends a slice when its sweep ends), so a
+// host that steps the tilt and takes a slice swept after each arrival gets the `sim` backend's
+// scan. Scene time is the time since the emulator started (looping over the scene's
+// duration); slices stream at --slice-rate. Faults: the generic ones of serve.hpp on the scanner
+// port, and --corrupt-crc P (a telegram's CRC damaged), --error-reply P (a request answered with
+// NAK, a streamed telegram sent with status "error, implausible measured values").
+#include "emulators.hpp"
+#include "serve.hpp"
+
+#include "../device/ptu_protocol.hpp"
+#include "../device/sick_lms2xx.hpp"
+
+#include "saccade/sim/render.hpp"
+#include "saccade/sim/scene.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <iterator>
+#include <mutex>
+#include <numbers>
+#include <string>
+#include <thread>
+
+namespace saccade::emulate {
+namespace {
+
+namespace lms = device::lms2xx;
+using Clock = std::chrono::steady_clock;
+using std::chrono::milliseconds;
+
+struct SickEmulatorOptions {
+  ServeOptions serve;
+  std::string tilt_listen = "tcp://127.0.0.1:0";
+  std::string scene;
+  int64_t seed = -1;
+  std::string mount = "sick3d";
+  bool no_noise = false;
+  int points = 181;
+  int slices = 0;  // 0: the PTU-46's resolution; else one whose counts hit every slice's tilt
+  double slice_rate = 75;
+  double tilt_resolution = device::kPtu46ArcsecPerCount;
+  double tilt_min = -62, tilt_max = 62;  // deg: the nodding mount covers ±60°
+  double tilt_speed = 60;                // deg/s at power-on
+};
+
+// The tilt axis of the nodding mount, in integer counts, moving at its target speed.
+class TiltAxis {
+ public:
+  TiltAxis(double arcsec_per_count, int32_t min, int32_t max, int32_t speed)
+      : arcsec_(arcsec_per_count), min_(min), max_(max), speed_(speed) {}
+
+  double arcsec() const { return arcsec_; }
+  int32_t min() const { return min_; }
+  int32_t max() const { return max_; }
+
+  int32_t position() {
+    std::lock_guard lock(mutex_);
+    return position_at(Clock::now());
+  }
+  double degrees() { return position() * arcsec_ / 3600.0; }
+  int32_t target() {
+    std::lock_guard lock(mutex_);
+    return target_;
+  }
+  void move_to(int32_t target) {
+    std::lock_guard lock(mutex_);
+    const auto now = Clock::now();
+    from_ = position_at(now);
+    start_ = now;
+    target_ = target;
+  }
+  int32_t speed() {
+    std::lock_guard lock(mutex_);
+    return speed_;
+  }
+  void set_speed(int32_t counts_per_second) {
+    std::lock_guard lock(mutex_);
+    const auto now = Clock::now();
+    from_ = position_at(now);  // the rest of a move goes at the new speed
+    start_ = now;
+    speed_ = counts_per_second;
+  }
+  void reset() {
+    std::lock_guard lock(mutex_);
+    from_ = target_ = 0;
+    start_ = Clock::now();
+  }
+
+ private:
+  // Constant speed, no acceleration ramp: enough for a host that waits for arrival in counts.
+  int32_t position_at(Clock::time_point now) const {
+    const double seconds = std::chrono::duration<double>(now - start_).count();
+    const int64_t travelled = int64_t(std::floor(seconds * speed_));
+    const int64_t distance = std::abs(int64_t(target_) - from_);
+    if (travelled >= distance) return target_;
+    return int32_t(from_ + (target_ > from_ ? travelled : -travelled));
+  }
+
+  std::mutex mutex_;
+  double arcsec_;
+  int32_t min_, max_;
+  int32_t speed_;
+  int32_t from_ = 0, target_ = 0;
+  Clock::time_point start_ = Clock::now();
+};
+
+// The tilt axis's ASCII protocol session (a pan-tilt unit whose pan axis stays at 0).
+void serve_tilt(Connection& connection, TiltAxis& axis) {
+  device::PtuCommandSplitter splitter;
+  bool echo = false, terse = false;
+  uint8_t buffer[512];
+  auto answer = [&](const std::string& token, const std::string& line) {
+    connection.reply((echo ? token + " " : std::string()) + line + "\r\n");
+  };
+  for (;;) {
+    const size_t n = connection.read_some(buffer, sizeof buffer, milliseconds(200));
+    splitter.feed(buffer, n);
+    while (auto token = splitter.next_token()) {
+      const auto command = device::parse_ptu_command(*token);
+      if (!command) {
+        answer(*token, "! Illegal Command");
+        continue;
+      }
+      const std::string& m = command->mnemonic;
+      const auto& arg = command->argument;
+      auto value = [&](const char* verbose_text, int64_t v) {
+        answer(*token, terse ? "* " + std::to_string(v)
+                             : std::string("* ") + verbose_text + " " + std::to_string(v));
+      };
+      if (m == "ED" || m == "EE") {
+        echo = m == "EE";
+        answer(*token, "*");
+      } else if (m == "FT" || m == "FV") {
+        terse = m == "FT";
+        answer(*token, "*");
+      } else if (m == "I" || m == "S" || m == "H") {
+        answer(*token, "*");
+      } else if (m == "TR" || m == "PR") {
+        char text[64];
+        std::snprintf(text, sizeof text, "%.10g", axis.arcsec());
+        answer(*token, terse ? std::string("* ") + text
+                             : std::string("* ") + text + " seconds arc per position");
+      } else if (m == "TN") {
+        value("Minimum Tilt position is", axis.min());
+      } else if (m == "TX") {
+        value("Maximum Tilt position is", axis.max());
+      } else if (m == "PN" || m == "PX") {
+        value(m == "PN" ? "Minimum Pan position is" : "Maximum Pan position is", 0);
+      } else if (m == "TP" && arg) {
+        if (*arg > axis.max())
+          answer(*token, "! Maximum allowable Tilt position is " + std::to_string(axis.max()));
+        else if (*arg < axis.min())
+          answer(*token, "! Minimum allowable Tilt position is " + std::to_string(axis.min()));
+        else {
+          axis.move_to(int32_t(*arg));
+          answer(*token, "*");
+        }
+      } else if (m == "TP") {
+        value("Current Tilt position is", axis.position());
+      } else if (m == "PP" && arg) {
+        if (*arg != 0)
+          answer(*token, "! Maximum allowable Pan position is 0");
+        else
+          answer(*token, "*");
+      } else if (m == "PP") {
+        value("Current Pan position is", 0);
+      } else if (m == "TS" && arg) {
+        if (*arg < 1 || *arg > 100000)
+          answer(*token, "! Maximum allowable Tilt speed is 100000");
+        else {
+          axis.set_speed(int32_t(*arg));
+          answer(*token, "*");
+        }
+      } else if (m == "TS") {
+        value("Target Tilt speed is", axis.speed());
+      } else if (m == "PS") {
+        if (arg)
+          answer(*token, "*");
+        else
+          value("Target Pan speed is", 1000);
+      } else if (m == "A") {
+        while (axis.position() != axis.target()) connection.sleep_for(milliseconds(1));
+        answer(*token, "*");
+      } else if (m == "R") {
+        axis.reset();
+        answer(*token, "*");
+      } else {
+        answer(*token, "! Illegal Command");
+      }
+    }
+  }
+}
+
+// Renders one slice of the scanner at tilt `tilt_rad` and scene time `t`: a two-row scan whose
+// rows are at ±tilt (fov_v = 2·|tilt|, scan_time 0), keeping the row at the wanted sign, so that
+// the slice is the simulator's own laser model at any tilt.
+class SliceRenderer {
+ public:
+  SliceRenderer(sim::Scene scene, std::string mount, bool noise)
+      : scene_(std::move(scene)), mount_(std::move(mount)), noise_(noise) {
+    (void)sim::mount_pose(scene_, mount_, 0.0);  // a missing mount fails before serving
+  }
+
+  void render(double tilt_rad, int points, uint64_t index, std::vector<float>& range,
+              std::vector<float>& reflectance) {
+    std::lock_guard lock(mutex_);
+    sim::LaserScanner scanner;
+    scanner.points = points;
+    scanner.slices = 2;
+    scanner.fov_v = 2 * std::abs(tilt_rad);
+    scanner.scan_time = 0;
+    scanner.max_range = 81.9;  // the LMS 2xx's 8 m / 80 m mode in cm
+    scanner.noise = noise_;
+    const double duration = scene_.duration > 0 ? scene_.duration : 1.0;
+    const double t = std::fmod(std::chrono::duration<double>(Clock::now() - epoch_).count(), duration);
+    sim::scan_laser(scene_, mount_, t, scanner,
+                    sim::stream_seed(scene_.seed, "sick3d.scan", index), scan_);
+    // The LMS counts its readings from its right (−90°) to its left; the simulator's columns
+    // run from the left: reading k is column points − 1 − k.
+    const int row = tilt_rad >= 0 ? 0 : 1;
+    const float* r = scan_.range.ptr<float>(row);
+    const float* f = scan_.reflectance.ptr<float>(row);
+    range.assign(std::make_reverse_iterator(r + points), std::make_reverse_iterator(r));
+    reflectance.assign(std::make_reverse_iterator(f + points), std::make_reverse_iterator(f));
+  }
+
+ private:
+  std::mutex mutex_;
+  sim::Scene scene_;
+  std::string mount_;
+  bool noise_;
+  sim::LaserScan scan_;
+  Clock::time_point epoch_ = Clock::now();
+};
+
+// One host's session with the scanner.
+class ScannerSession {
+ public:
+  ScannerSession(Connection& connection, TiltAxis& axis, SliceRenderer& renderer,
+                 const SickEmulatorOptions& options)
+      : c_(connection), axis_(axis), renderer_(renderer), points_(options.points),
+        period_(std::chrono::duration_cast<Clock::duration>(
+            std::chrono::duration<double>(1.0 / options.slice_rate))) {}
+
+  void run() {
+    uint8_t buffer[2048];
+    auto next_slice = Clock::now() + period_;
+    for (;;) {
+      const auto now = Clock::now();
+      const auto wait = streaming_ == Stream::off
+                            ? milliseconds(200)
+                            : std::max(milliseconds(0),
+                                       std::chrono::ceil<milliseconds>(next_slice - now));
+      const size_t n = c_.read_some(buffer, sizeof buffer, wait);
+      if (n) {
+        const uint64_t bad_before = decoder_.stats().bad_crc + decoder_.stats().truncated;
+        decoder_.feed(buffer, n);
+        // A request the scanner could not read (bad CRC, cut short) is refused with NAK.
+        if (decoder_.stats().bad_crc + decoder_.stats().truncated > bad_before) send_nak();
+        while (auto item = decoder_.next())
+          if (item->kind == device::lms2xx::DecodedItem::Kind::telegram) handle(item->telegram);
+      } else {
+        decoder_.expire(Clock::now(), milliseconds(100));
+      }
+      if (streaming_ != Stream::off && Clock::now() >= next_slice) {
+        send_slice();
+        next_slice += period_;
+        if (next_slice < Clock::now()) next_slice = Clock::now() + period_;  // fell behind
+      }
+    }
+  }
+
+ private:
+  enum class Stream { off, ranges, range_reflectance };
+
+  void send(std::vector<uint8_t> bytes, bool acknowledge) {
+    if (c_.faults().roll(Fault::corrupt_crc)) bytes.back() ^= 0x5A;
+    if (acknowledge) bytes.insert(bytes.begin(), lms::kAck);
+    c_.reply(bytes);
+  }
+  void send_nak() {
+    const uint8_t nak = lms::kNak;
+    c_.reply(&nak, 1);
+  }
+
+  void handle(const lms::Telegram& t) {
+    if (t.is_reply()) return;  // not addressed to a scanner
+    if (c_.faults().roll(Fault::error_reply)) {
+      send_nak();
+      return;
+    }
+    const uint8_t status = lms::kStatusOk;
+    switch (t.command) {
+      case lms::kCmdChangeMode: return change_mode(t);
+      case lms::kCmdSetVariant: {
+        if (t.data.size() != 4) return send(lms::encode_reply(lms::kReplyNotAcknowledged, {}, status), true);
+        const int angle = t.data[0] | t.data[1] << 8;
+        const int resolution = t.data[2] | t.data[3] << 8;
+        // The simulated scanner covers 180°: the 100° field is refused.
+        const bool ok = angle == 180 && (resolution == 100 || resolution == 50 || resolution == 25);
+        if (ok) points_ = lms::readings_for(angle, resolution);
+        return send(lms::encode_variant_reply(ok, ok ? angle : 180,
+                                              ok ? resolution : lms::resolution_for_readings(points_),
+                                              status),
+                    true);
+      }
+      case lms::kCmdRequestStatus: {
+        const std::string version = "LMS291 emul";
+        return send(lms::encode_reply(lms::kReplyStatus,
+                                      std::vector<uint8_t>(version.begin(), version.end()), status),
+                    true);
+      }
+      case lms::kCmdRequestValues: {
+        std::vector<float> range, reflectance;
+        render(axis_.degrees(), range, reflectance);
+        return send(lms::encode_measured_values(range, {}, status), true);
+      }
+      default:
+        return send(lms::encode_reply(lms::kReplyNotAcknowledged, {t.command}, status), true);
+    }
+  }
+
+  void change_mode(const lms::Telegram& t) {
+    if (t.data.empty()) return send(lms::encode_mode_reply(0x02, lms::kStatusOk), true);
+    const uint8_t mode = t.data[0];
+    uint8_t result = 0x00;
+    if (mode == lms::kModeInstallation) {
+      const std::string password(t.data.begin() + 1, t.data.end());
+      result = password == lms::kSetupPassword ? 0x00 : 0x01;
+    } else if (mode == lms::kModeStreamRanges) {
+      streaming_ = Stream::ranges;
+      sweep_start_tilt_ = axis_.degrees();
+    } else if (mode == lms::kModeRequestOnly) {
+      streaming_ = Stream::off;
+    } else if (mode == lms::kModeStreamRangeReflectance) {
+      const bool shaped = t.data.size() == 5;
+      first_ = shaped ? uint16_t(t.data[1] | t.data[2] << 8) : 0;
+      last_ = shaped ? uint16_t(t.data[3] | t.data[4] << 8) : 0;
+      if (shaped && first_ >= 1 && first_ <= last_ && last_ <= points_) {
+        streaming_ = Stream::range_reflectance;
+        sweep_start_tilt_ = axis_.degrees();
+      } else
+        result = 0x02;
+    } else if (mode == lms::kModeBaud9600 || mode == lms::kModeBaud19200 ||
+               mode == lms::kModeBaud38400 || mode == lms::kModeBaud500000) {
+      // A pseudo-terminal or socket has no line speed: accepted as is.
+    } else {
+      result = 0x02;
+    }
+    send(lms::encode_mode_reply(result, lms::kStatusOk), true);
+  }
+
+  void render(double tilt_deg, std::vector<float>& range, std::vector<float>& reflectance) {
+    renderer_.render(tilt_deg * std::numbers::pi / 180.0, points_, slice_index_++, range,
+                     reflectance);
+  }
+
+  // Like the LMS, which sends a slice when its sweep has ended, the slice sent now was swept
+  // from the previous send on: it is rendered at the tilt the axis had then.
+  void send_slice() {
+    std::vector<float> range, reflectance;
+    const double swept_at = sweep_start_tilt_;
+    sweep_start_tilt_ = axis_.degrees();
+    render(swept_at, range, reflectance);
+    uint8_t status = lms::kStatusOk;
+    if (c_.faults().roll(Fault::error_reply)) status = lms::kStatusError | lms::kStatusImplausible;
+    if (streaming_ == Stream::ranges) return send(lms::encode_measured_values(range, {}, status), false);
+    // Only the requested subrange carries reflectance; ranges are sent for every reading.
+    std::vector<uint8_t> bytes = lms::encode_measured_values(range, reflectance, status);
+    if (first_ != 1 || last_ != points_) {
+      std::vector<float> sub(reflectance.begin() + (first_ - 1), reflectance.begin() + last_);
+      bytes = subrange_telegram(range, sub, status);
+    }
+    send(std::move(bytes), false);
+  }
+
+  std::vector<uint8_t> subrange_telegram(const std::vector<float>& range,
+                                         const std::vector<float>& sub, uint8_t status) const {
+    std::vector<uint8_t> data;
+    auto put16 = [&](uint16_t v) {
+      data.push_back(uint8_t(v & 0xFF));
+      data.push_back(uint8_t(v >> 8));
+    };
+    put16(uint16_t(range.size()));
+    for (float r : range) put16(lms::range_to_word_cm(r));
+    put16(uint16_t(sub.size()));
+    put16(first_);
+    put16(last_);
+    for (float r : sub) data.push_back(uint8_t(std::clamp(std::lround(r * 255.0), 0L, 255L)));
+    return lms::encode_reply(lms::kReplyRangeReflectance, data, status);
+  }
+
+  Connection& c_;
+  TiltAxis& axis_;
+  SliceRenderer& renderer_;
+  int points_;
+  Clock::duration period_;
+  lms::TelegramDecoder decoder_;
+  Stream streaming_ = Stream::off;
+  uint16_t first_ = 1, last_ = 181;
+  uint64_t slice_index_ = 0;
+  double sweep_start_tilt_ = 0;  // deg, where the axis was when the current sweep began
+};
+
+// The tilt resolution for which slice r of an N-slice scan (tilt 60° − r·120°/(N−1)) is a whole
+// number of counts: an even number of counts per slice step (60° is (N−1)/2 steps), the one
+// nearest the PTU-46's resolution.
+double resolution_for_slices(int slices) {
+  const double step_arcsec = 120.0 * 3600.0 / (slices - 1);
+  const double per_step = std::max(2.0, 2 * std::round(step_arcsec / device::kPtu46ArcsecPerCount / 2));
+  return step_arcsec / per_step;
+}
+
+}  // namespace
+
+void add_sick_command(CLI::App& app) {
+  auto o = std::make_shared<SickEmulatorOptions>();
+  CLI::App* command = app.add_subcommand(
+      "sick", "A SICK LMS 2xx (binary telegrams) on a nodding tilt axis (pan-tilt ASCII "
+              "protocol on --tilt-listen), its slices rendered from a scene by the simulator");
+  add_serve_options(*command, o->serve);
+  add_fault_option(*command, o->serve, Fault::corrupt_crc,
+                   "Probability per telegram of a damaged CRC");
+  add_fault_option(*command, o->serve, Fault::error_reply,
+                   "Probability per request of a NAK, per streamed telegram of an error status");
+  command->add_option("--tilt-listen", o->tilt_listen,
+                      "Where the tilt axis serves its pan-tilt protocol: tcp://127.0.0.1:PORT or pty")
+      ->capture_default_str();
+  command->add_option("--scene", o->scene, "The scene the scanner sees (configs/scenes/*.yaml)")
+      ->required();
+  command->add_option("--scene-seed", o->seed, "Seed of the scene (range noise); -1 = the scene's own")
+      ->capture_default_str();
+  command->add_option("--mount", o->mount, "The robot's mount the nodding scanner sits on")
+      ->capture_default_str();
+  command->add_flag("--no-noise", o->no_noise, "An ideal scanner (no range noise)");
+  command->add_option("--points", o->points, "Readings per slice over 180° at power-on (the host's "
+                                             "variant command changes it)")
+      ->check(CLI::IsMember({181, 361, 721}))
+      ->capture_default_str();
+  command->add_option("--slices", o->slices,
+                      "Gear the tilt axis for scans of this many slices: a resolution at which "
+                      "every slice's tilt is a whole number of counts (default: the PTU-46's "
+                      "185.1428 arc seconds per count)")
+      ->check(CLI::IsMember({210, 420}));
+  command->add_option("--slice-rate", o->slice_rate, "Slices per second while streaming (the "
+                                                     "LMS 2xx: 75 at 1°)")
+      ->check(CLI::Range(1.0, 2000.0))
+      ->capture_default_str();
+  command->add_option("--tilt-min", o->tilt_min, "Tilt limit, deg")->capture_default_str();
+  command->add_option("--tilt-max", o->tilt_max, "Tilt limit, deg")->capture_default_str();
+  command->add_option("--tilt-speed", o->tilt_speed, "Tilt speed at power-on, deg/s")
+      ->check(CLI::Range(0.1, 5000.0))
+      ->capture_default_str();
+  command->callback([o] {
+    sim::Scene scene;
+    try {
+      scene = sim::load_scene(o->scene);
+    } catch (const std::exception& e) {
+      throw std::runtime_error("sick: scene '" + o->scene + "': " + e.what());
+    }
+    if (o->seed >= 0) scene.seed = uint64_t(o->seed);
+    SliceRenderer renderer(std::move(scene), o->mount, !o->no_noise);
+    const double resolution = o->slices ? resolution_for_slices(o->slices) : o->tilt_resolution;
+    TiltAxis axis(resolution, device::ptu_counts_from_deg(o->tilt_min, resolution),
+                  device::ptu_counts_from_deg(o->tilt_max, resolution),
+                  std::max(1, device::ptu_counts_from_deg(o->tilt_speed, resolution)));
+    Faults faults(o->serve.faults);
+    Faults tilt_faults(FaultSettings{});  // the faults go to the scanner's port only
+    const SickEmulatorOptions& options = *o;
+    std::vector<Service> services;
+    services.push_back(Service{o->serve.listen, "",
+                               [&](Connection& c) {
+                                 ScannerSession session(c, axis, renderer, options);
+                                 session.run();
+                               }});
+    services.push_back(Service{o->tilt_listen, "tilt",
+                               [&](Connection& c) { serve_tilt(c, axis); }, &tilt_faults});
+    serve(services, faults, o->serve);
+  });
+}
+
+}  // namespace saccade::emulate
