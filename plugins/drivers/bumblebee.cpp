@@ -1,6 +1,7 @@
 // saccade.drivers.bumblebee — a PtGrey Bumblebee2 stereo camera: rectified left/right color
 // images, 12 cm baseline, 640×480 or 320×240, with its calibration in OpenCV's stereo format;
-// rendered from a scene (`sim`) or read from recordings (`file`).
+// rendered from a scene (`sim`), read from recordings (`file`) or captured from the camera
+// on IEEE 1394 through libdc1394 (`device`).
 //
 // Ports (outputs):
 //   left, right    BGR8, rectified (row-aligned, identical intrinsics), with intrinsics
@@ -15,7 +16,8 @@
 // cv::stereoRectify gives them with CALIB_ZERO_DISPARITY) — plus image_width, image_height.
 // The sim backend writes it at create when the param is given (creating its folder); the file
 // backend reads it when given (M1 and the image size give the intrinsics; without it the
-// model above at `resolution`, scaled to the images read).
+// model above at `resolution`, scaled to the images read); the device backend rectifies with it
+// (R1 R2 P1 P2, or computed from R T by cv::stereoRectify; the intrinsics are P1's).
 // Params:
 //   backend      sim|file|device (default sim)
 //   scene, seed, fps (30), mount ("bumblebee"), noise, loop, start, end: the sim backend's
@@ -24,16 +26,38 @@
 //   left, right  file: image folders (files in name order), or
 //   video        file: one side-by-side video (left half = left camera)
 //   truth        file: JSON lines of the truth port (jsonl_writer)
-// Timestamps: frame i at i·1e9/fps (file: the recorded truth timestamps if given).
+//   guid         device: the camera's 64-bit GUID (hex 0x… or decimal); "" or 0 = the first
+//   format7_mode device: Format7 mode 0..7 (default 3: both images, pixel-interleaved)
+//   color_coding device: raw16 (color models: two Bayer mosaics) or mono16
+//   bayer        device: auto (the camera's BAYER_TILE_MAPPING register) | none | RGGB | GBRG |
+//                GRBG | BGGR
+//   left_is_first device: the first byte of each 16-bit pixel is the left camera (default false:
+//                a Bumblebee2 in PtGrey's default little-endian mode sends the right one first)
+//   latency      device: ms subtracted from the host clock at reception
+//   device_timeout device: a camera without a frame this long (s) is closed and reopened
+// Device backend: start() opens the camera (Format7 at its full size, the packet size set from
+// fps) or fails with one line; process() waits up to 100 ms for a frame, splits it
+// (dc1394_deinterlace_stereo_frames), demosaics, rectifies and emits left/right, or returns
+// SACCADE_TRY_AGAIN; a camera that goes away is reopened with bounded exponential backoff and
+// the counters (frames, bad, reconnects) show in `saccade run`. Images come at the camera's
+// size (`resolution` is for sim and file). No truth.
+// Timestamps: frame i at i·1e9/fps (file: the recorded truth timestamps if given; device: the
+// host clock at reception minus `latency`).
 //
 //   stereo:
 //     plugin: saccade.drivers.bumblebee
 //     params: { scene: ../scenes/approach.yaml, resolution: 320x240, calibration: out/stereo.yml }
+#include "device/byte_link.hpp"
+#include "device/dc1394_camera.hpp"
 #include "driver_support.hpp"
 
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
+
+#include <atomic>
+#include <chrono>
+#include <thread>
 
 namespace saccade::drivers {
 namespace {
@@ -130,12 +154,27 @@ class Bumblebee : public Node {
         .param(Param::Path("left").doc("file: a folder of left images."))
         .param(Param::Path("right").doc("file: a folder of right images."))
         .param(Param::Path("video").doc("file: one side-by-side video (left half = left)."))
-        .param(Param::Path("truth").doc("file: JSON lines of the truth port (jsonl_writer)."));
+        .param(Param::Path("truth").doc("file: JSON lines of the truth port (jsonl_writer)."))
+        .param(Param::String("guid", "").doc(
+            "device: the camera's GUID (hex 0x... or decimal); empty or 0 = the first camera."))
+        .param(Param::Int("format7_mode", 3).range(0, 7).doc(
+            "device: Format7 mode (the Bumblebee2 sends both images in mode 3)."))
+        .param(Param::Enum("color_coding", {"raw16", "mono16"}, "raw16")
+                   .doc("device: raw16 (color models, Bayer mosaics) or mono16."))
+        .param(Param::Enum("bayer", {"auto", "none", "RGGB", "GBRG", "GRBG", "BGGR"}, "auto")
+                   .doc("device: the sensors' color filter; auto = as the camera reports it."))
+        .param(Param::Bool("left_is_first", false).doc(
+            "device: the first byte of each 16-bit pixel is the left camera's (the Bumblebee2 "
+            "in its default little-endian mode sends the right one first)."))
+        .param(Param::Float("latency", 0.0).range(0.0, 10000.0).unit("ms").doc(
+            "device: subtracted from the host clock at reception."))
+        .param(Param::Float("device_timeout", 2.0).range(0.1, 600.0).unit("s").doc(
+            "device: a camera without a frame this long is closed and reopened."));
     return d;
   }
 
   explicit Bumblebee(const Params& p)
-      : backend_(read_backend(p, kBumblebee)),
+      : backend_(read_backend(p, kBumblebee, /*device_supported=*/true)),
         mount_(p.get_string("mount")),
         noise_(p.get_bool("noise")),
         fps_(p.get_float("fps")),
@@ -153,6 +192,8 @@ class Bumblebee : public Node {
         throw std::invalid_argument(std::string(kBumblebee) + ": " + e.what());
       }
       if (!calibration.empty()) write_calibration(calibration, camera_);
+    } else if (backend_ == Backend::device) {
+      read_device_params(p, calibration);
     } else {
       if (!calibration.empty()) {
         const sim::PinholeCamera c = read_calibration(calibration);
@@ -163,6 +204,18 @@ class Bumblebee : public Node {
     }
   }
 
+  void start() {
+    if (backend_ != Backend::device || stereo_device_->is_open()) return;
+    try {
+      open_device();
+    } catch (const device::Dc1394Error& e) {
+      throw Error(SACCADE_ERROR_DEVICE, e.what());
+    }
+  }
+  void stop() {
+    if (stereo_device_) stereo_device_->close();
+  }
+
   void reset() {
     clock_.rewind();
     frame_ = passes_ = 0;
@@ -170,7 +223,16 @@ class Bumblebee : public Node {
   }
 
   saccade_status_t process(Context& ctx) {
+    if (backend_ == Backend::device) return process_device(ctx);
     return backend_ == Backend::sim ? process_sim(ctx) : process_file(ctx);
+  }
+
+  std::vector<Counter> counters() const override {
+    if (backend_ != Backend::device) return {};
+    return {{"frames", device_frames_.load(), "stereo frames received"},
+            {"bad", device_bad_.load(),
+             "frames corrupt (libdc1394) or not a 16-bit interleaved stereo image"},
+            {"reconnects", device_reconnects_.load(), "camera reopened after it went away"}};
   }
 
  private:
@@ -302,6 +364,130 @@ class Bumblebee : public Node {
     return SACCADE_OK;
   }
 
+  // --- device --------------------------------------------------------------------------------
+  void read_device_params(const Params& p, const std::string& calibration) {
+    const std::string who = std::string(kBumblebee) + ": backend 'device'";
+    device::StereoCameraOptions& o = device_options_;
+    o.who = who;
+    const std::string guid = p.get_string("guid");
+    if (!guid.empty()) {
+      size_t used = 0;
+      try {
+        o.guid = std::stoull(guid, &used, 0);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used != guid.size())
+        throw std::invalid_argument(who + ": guid '" + guid +
+                                    "' is not a number (hex 0x00b09d01006fb1bd or decimal)");
+    }
+    o.format7_mode = int(p.get_int("format7_mode"));
+    o.raw16 = p.get_enum_label("color_coding") == "raw16";
+    o.fps = fps_;
+    stereo_device_ = std::make_unique<device::StereoCamera>(o);
+    const std::string bayer = p.get_enum_label("bayer");
+    bayer_auto_ = bayer == "auto";
+    bayer_ = bayer_auto_ ? device::BayerPattern::none : *device::parse_bayer(bayer);
+    left_is_first_ = p.get_bool("left_is_first");
+    latency_ns_ = int64_t(std::llround(p.get_float("latency") * 1e6));
+    silence_ns_ = int64_t(std::llround(p.get_float("device_timeout") * 1e9));
+    if (!calibration.empty()) {
+      try {
+        rectifier_ = device::StereoRectifier::load(calibration, cv::Size(camera_.width, camera_.height),
+                                                   std::string(kBumblebee));
+      } catch (const std::runtime_error& e) {
+        throw Error(SACCADE_ERROR_IO, e.what());
+      }
+    }
+  }
+
+  void open_device() {
+    stereo_device_->open();
+    if (bayer_auto_)
+      bayer_ = device_options_.raw16 ? stereo_device_->bayer_tile() : device::BayerPattern::none;
+    last_frame_ns_ = steady_now_ns();
+  }
+
+  // Timeouts and backoff run on the steady clock (the host clock stands still in replay mode).
+  static int64_t steady_now_ns() {
+    return std::chrono::duration_cast<std::chrono::nanoseconds>(
+               std::chrono::steady_clock::now().time_since_epoch())
+        .count();
+  }
+
+  // `message` names the camera and what happened (logged once: the camera is then away).
+  void lose_device(const std::string& message) {
+    stereo_device_->close();
+    warn(message + "; no frames until the camera is back, retrying");
+    next_attempt_ns_ = steady_now_ns() + std::chrono::nanoseconds(backoff_.next()).count();
+  }
+
+  saccade_status_t process_device(Context& ctx) {
+    if (!stereo_device_->is_open()) {
+      const int64_t now = steady_now_ns();
+      if (now < next_attempt_ns_) {
+        // Wait here a little rather than being polled every 0.5 ms while the camera is away.
+        std::this_thread::sleep_for(std::chrono::nanoseconds(std::min<int64_t>(next_attempt_ns_ - now, 50'000'000)));
+        return SACCADE_TRY_AGAIN;
+      }
+      try {
+        open_device();
+      } catch (const device::Dc1394Error&) {
+        next_attempt_ns_ = steady_now_ns() + std::chrono::nanoseconds(backoff_.next()).count();
+        return SACCADE_TRY_AGAIN;
+      }
+      ++device_reconnects_;
+      backoff_.reset();
+      info(device_options_.who + ": " + stereo_device_->name() + " is back");
+    }
+    dc1394video_frame_t* frame = nullptr;
+    try {
+      frame = stereo_device_->next(std::chrono::milliseconds(100));
+    } catch (const device::Dc1394Error& e) {
+      lose_device(e.what());
+      return SACCADE_TRY_AGAIN;
+    }
+    const int64_t received = now_ns();
+    const int64_t steady = steady_now_ns();
+    if (!frame) {
+      if (steady - last_frame_ns_ > silence_ns_)
+        lose_device(device_options_.who + ": " + stereo_device_->name() + ": no frame for " +
+                    std::to_string(double(silence_ns_) / 1e9) + " s");
+      return SACCADE_TRY_AGAIN;
+    }
+    last_frame_ns_ = steady;
+    struct Requeue {  // the frame goes back to the capture ring whatever happens below
+      device::StereoCamera* camera;
+      dc1394video_frame_t* frame;
+      ~Requeue() { camera->release(frame); }
+    } requeue{stereo_device_.get(), frame};
+    if (stereo_device_->corrupt(frame)) {
+      ++device_bad_;
+      return SACCADE_TRY_AGAIN;
+    }
+    try {
+      splitter_.split(*frame, left_is_first_, bayer_, left_image_, right_image_);
+      rectifier_.rectify(left_image_, right_image_, left_rectified_, right_rectified_);
+    } catch (const std::runtime_error& e) {
+      if (device_bad_++ == 0) warn(device_options_.who + ": " + stereo_device_->name() + ": " + e.what());
+      return SACCADE_TRY_AGAIN;
+    }
+    ++device_frames_;
+    const int64_t ts = std::max(received - latency_ns_, last_ts_ + 1);
+    last_ts_ = ts;
+    sim::PinholeCamera cam = bumblebee_camera(left_rectified_.cols, left_rectified_.rows);
+    if (!rectifier_.camera_matrix().empty()) {
+      const cv::Mat& K = rectifier_.camera_matrix();
+      cam.fx = K.at<double>(0, 0), cam.fy = K.at<double>(1, 1);
+      cam.cx = K.at<double>(0, 2), cam.cy = K.at<double>(1, 2);
+    }
+    write_image(ctx, "left", left_rectified_, SACCADE_PIXEL_BGR8, ts, mount_ + "_left")
+        .set_intrinsics(intrinsics_of(cam));
+    write_image(ctx, "right", right_rectified_, SACCADE_PIXEL_BGR8, ts, mount_ + "_right")
+        .set_intrinsics(intrinsics_of(cam));
+    return SACCADE_OK;
+  }
+
   Backend backend_;
   std::string mount_;
   bool noise_;
@@ -319,6 +505,19 @@ class Bumblebee : public Node {
   cv::VideoCapture video_;
   cv::Mat side_by_side_, left_image_, right_image_;
   uint64_t frame_ = 0, passes_ = 0;
+
+  // device
+  device::StereoCameraOptions device_options_;
+  std::unique_ptr<device::StereoCamera> stereo_device_;
+  device::StereoSplitter splitter_;
+  device::StereoRectifier rectifier_;
+  device::BayerPattern bayer_ = device::BayerPattern::none;
+  bool bayer_auto_ = false, left_is_first_ = false;
+  int64_t latency_ns_ = 0, silence_ns_ = 2'000'000'000, last_frame_ns_ = 0, last_ts_ = 0;
+  int64_t next_attempt_ns_ = 0;
+  device::Backoff backoff_;
+  cv::Mat left_rectified_, right_rectified_;
+  std::atomic<uint64_t> device_frames_{0}, device_bad_{0}, device_reconnects_{0};
 };
 
 }  // namespace

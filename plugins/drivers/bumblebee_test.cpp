@@ -110,8 +110,6 @@ TEST_CASE("bumblebee file: image folders play back exactly; errors are clear") {
     CHECK(played[i][0].image()->intrinsics.fx == calls[i][0].image()->intrinsics.fx);
     CHECK(played[i][0]->timestamp_ns == calls[i][0]->timestamp_ns);
   }
-  CHECK(contains(h.create_error(kId, {{"backend", "device"}}),
-                 "backend 'device' is not available yet in this build: use sim or file"));
   CHECK(contains(h.create_error(kId, {{"backend", "file"}}), "either params 'left' and 'right'"));
   write_text(dir / "bad.yml", "%YAML:1.0\n---\nfoo: 1\n");
   CHECK(contains(h.create_error(kId, {{"backend", "file"}, {"left", (dir / "L").string()},

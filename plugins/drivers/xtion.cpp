@@ -1,5 +1,6 @@
 // saccade.drivers.xtion — an Asus Xtion Pro Live: 640×480 color and registered depth at 30 FPS
-// plus its two microphones, rendered from a scene (`sim`) or read from recordings (`file`).
+// plus its two microphones, rendered from a scene (`sim`), read from recordings (`file`) or
+// captured from the device (`device`: OpenNI2 for color and depth, ALSA for the microphones).
 //
 // Ports (outputs, one packet each per frame, all with the frame's timestamp):
 //   color          BGR8 640×480 with intrinsics (the OpenNI2 depth-to-world model: a pinhole
@@ -13,7 +14,7 @@
 //                  head_w, head_h, head_pose 0=A 1=B 2=C, distance, speaking) and solids (their
 //                  labels, id = 1000 + index, attribute visibility)
 // Params:
-//   backend      sim|file|device (default sim; device: not available yet)
+//   backend      sim|file|device (default sim)
 //   scene, seed, fps (30), mount ("xtion"), noise, loop, start, end: the sim backend's
 //   microphones  sim: mount of the microphone pair (default "microphones")
 //   color        file: a video file or an image folder (files in name order)
@@ -21,13 +22,34 @@
 //   audio        file: a sound file (WAV); blocks as above at the file's own rate
 //   truth        file: JSON lines written by saccade.io.jsonl_writer from the truth port; its
 //                documents are replayed on truth / truth_objects and its timestamps are used
+//   uri          device: OpenNI2 device URI; "" = the first device found; a path ending in
+//                .oni plays that recording through OpenNI2's own file device (`loop` repeats it,
+//                `playback_speed` 1 = as recorded, 0 = as fast as possible)
+//   resolution   device: the color and depth mode, 640x480 or 320x240, at `fps` (rounded)
+//   registration device: depth registered to color by the device (default true)
+//   sync         device: depth/color frame sync (default true); pairs are matched by the
+//                device's timestamps within half a frame either way
+//   audio_device device: ALSA capture device of the microphones ("" = no audio, e.g. "hw:1,0"
+//                or "plughw:CARD=Device"), 2 channels at `audio_rate` (default 44100)
+//   latency      device: ms subtracted from the host clock at reception
+//   device_timeout device: a live camera silent this long (s) is closed and reopened
+// Device backend: start() opens the camera (and the microphones) or fails with one line naming
+// what was tried and what to check; threads then read frames and sample periods. process()
+// emits the oldest color+depth pair (and every audio sample received since the last call, as
+// one block stamped with its first sample's time) or returns SACCADE_TRY_AGAIN; a device that
+// goes away is reopened with bounded exponential backoff while the graph runs on, and its
+// counters (frames, dropped, unpaired, bad, reconnects, audio_*) show in `saccade run`. No truth.
 // Timestamps: sim frame i (scene time i / fps) at i·1e9/fps ns; file: the recorded truth
-// timestamps if given, else frame k at k·1e9/fps. End of stream at the scene's duration (or
-// `end`) for sim, at the end of the shortest recording for file.
+// timestamps if given, else frame k at k·1e9/fps; device: the host clock when the pair was
+// complete minus `latency`. End of stream at the scene's duration (or `end`) for sim, at the
+// end of the shortest recording for file, at the end of an .oni recording without `loop` for
+// device (a live device never ends).
 //
 //   camera:
 //     plugin: saccade.drivers.xtion
 //     params: { backend: sim, scene: ../scenes/living_room.yaml, end: 10 }
+#include "device/alsa_capture.hpp"
+#include "device/openni_camera.hpp"
 #include "driver_support.hpp"
 
 #include "saccade/sim/audio.hpp"
@@ -38,6 +60,7 @@
 #include <sndfile.h>
 
 #include <memory>
+#include <tuple>
 
 namespace saccade::drivers {
 namespace {
@@ -83,12 +106,31 @@ class Xtion : public Node {
         .param(Param::Path("color").doc("file: a video file or a folder of color images."))
         .param(Param::Path("depth").doc("file: a folder of 16-bit PNG depth images (mm)."))
         .param(Param::Path("audio").doc("file: a sound file (WAV) of the microphones."))
-        .param(Param::Path("truth").doc("file: JSON lines of the truth port (jsonl_writer)."));
+        .param(Param::Path("truth").doc("file: JSON lines of the truth port (jsonl_writer)."))
+        .param(Param::String("uri", "").doc(
+            "device: OpenNI2 device URI; empty = the first device found; a path ending in .oni "
+            "plays that recording through OpenNI2's file device."))
+        .param(Param::Enum("resolution", {"640x480", "320x240"}, "640x480")
+                   .doc("device: the color and depth mode (at fps)."))
+        .param(Param::Bool("registration", true)
+                   .doc("device: depth registered to color by the device."))
+        .param(Param::Bool("sync", true).doc("device: depth/color frame sync."))
+        .param(Param::String("audio_device", "").doc(
+            "device: ALSA capture device of the microphones (e.g. hw:1,0 or "
+            "plughw:CARD=Device); empty = no audio."))
+        .param(Param::Int("audio_rate", 44100).range(8000, 192000).unit("Hz").doc(
+            "device: sample rate asked of the ALSA device (it may give a near one)."))
+        .param(Param::Float("latency", 0.0).range(0.0, 10000.0).unit("ms").doc(
+            "device: subtracted from the host clock at reception to stamp frames and audio."))
+        .param(Param::Float("playback_speed", 1.0).range(0.0, 100.0).doc(
+            "device: .oni playback speed, 1 = as recorded, 0 = as fast as possible."))
+        .param(Param::Float("device_timeout", 2.0).range(0.1, 600.0).unit("s").doc(
+            "device: a live camera without a frame this long is closed and reopened."));
     return d;
   }
 
   explicit Xtion(const Params& p)
-      : backend_(read_backend(p, kXtion)),
+      : backend_(read_backend(p, kXtion, /*device_supported=*/true)),
         mount_(p.get_string("mount")),
         microphones_(p.get_string("microphones")),
         noise_(p.get_bool("noise")),
@@ -105,14 +147,20 @@ class Xtion : public Node {
         throw std::invalid_argument(std::string(kXtion) + ": " + e.what());
       }
       camera_ = xtion_camera(640, 480);
-    } else {
+    } else if (backend_ == Backend::file) {
       open_files(p);
+    } else {
+      read_device_params(p);
     }
   }
 
-  ~Xtion() { close_audio(); }
+  ~Xtion() override {
+    stop_device();
+    close_audio();
+  }
 
   void start() {
+    if (backend_ == Backend::device) start_device();
     if (backend_ == Backend::sim && !microphones_model_) {
       sim::MicrophoneModel model;
       model.sample_rate = kAudioRate;
@@ -122,14 +170,46 @@ class Xtion : public Node {
           scene_, microphones_, model, sim::stream_seed(scene_.seed, "xtion.audio", 0));
     }
   }
+  void stop() { stop_device(); }
+
+  // A live device has nothing to rewind; a recording starts over.
   void reset() {
     clock_.rewind();
     passes_ = 0;
     if (backend_ == Backend::file) rewind_files();
+    if (backend_ == Backend::device && camera_device_ && camera_device_->is_file()) {
+      stop_device();
+      start_device();
+    }
   }
 
   saccade_status_t process(Context& ctx) {
+    if (backend_ == Backend::device) return process_device(ctx);
     return backend_ == Backend::sim ? process_sim(ctx) : process_file(ctx);
+  }
+
+  std::vector<Counter> counters() const override {
+    if (backend_ != Backend::device) return {};
+    const device::OpenNiCamera::Counts c =
+        camera_device_ ? camera_device_->counts() : device::OpenNiCamera::Counts{};
+    const device::AlsaCapture::Counts a =
+        microphones_device_ ? microphones_device_->counts() : device::AlsaCapture::Counts{};
+    return {
+        {"frames", c.frames + camera_before_.frames, "color+depth pairs received"},
+        {"dropped", c.dropped + camera_before_.dropped, "pairs dropped: the graph fell behind"},
+        {"unpaired", c.unpaired + camera_before_.unpaired,
+         "frames without a partner of the other stream within half a frame"},
+        {"bad", c.bad + camera_before_.bad, "frames unreadable or of the wrong size or format"},
+        {"reconnects", c.reconnects + camera_before_.reconnects,
+         "camera reopened after it went away"},
+        {"audio_frames", a.frames + audio_before_.frames, "sample frames received"},
+        {"audio_overruns", a.overruns + audio_before_.overruns,
+         "ALSA buffer overruns (samples lost in the device)"},
+        {"audio_dropped", a.dropped + audio_before_.dropped,
+         "sample frames dropped from a full queue or before a gap"},
+        {"audio_reconnects", a.reconnects + audio_before_.reconnects,
+         "microphones reopened after they went away"},
+    };
   }
 
  private:
@@ -302,6 +382,101 @@ class Xtion : public Node {
     return SACCADE_OK;
   }
 
+  // --- device --------------------------------------------------------------------------------
+  void read_device_params(const Params& p) {
+    const std::string who = std::string(kXtion) + ": backend 'device'";
+    const bool small = p.get_enum_label("resolution") == "320x240";
+    rgbd_options_.uri = p.get_string("uri");
+    rgbd_options_.width = small ? 320 : 640;
+    rgbd_options_.height = small ? 240 : 480;
+    rgbd_options_.fps = int(std::lround(fps_));
+    if (rgbd_options_.fps < 1)
+      throw std::invalid_argument(who + ": fps " + std::to_string(fps_) +
+                                  " is below 1 (the device's modes run at whole frame rates)");
+    rgbd_options_.registration = p.get_bool("registration");
+    rgbd_options_.sync = p.get_bool("sync");
+    rgbd_options_.loop = loop_;
+    rgbd_options_.playback_speed = p.get_float("playback_speed");
+    rgbd_options_.latency_ns = int64_t(std::llround(p.get_float("latency") * 1e6));
+    rgbd_options_.silence_s = p.get_float("device_timeout");
+    rgbd_options_.who = who;
+    audio_options_.device = p.get_string("audio_device");
+    audio_options_.rate = unsigned(p.get_int("audio_rate"));
+    audio_options_.channels = 2;
+    audio_options_.latency_ns = rgbd_options_.latency_ns;
+    audio_options_.who = who;
+  }
+
+  void start_device() {
+    if (camera_device_) return;
+    auto clock = [this] { return now_ns(); };
+    auto log = [this](int32_t level, const std::string& m) { this->log(level, m); };
+    // The microphones first: a wrong ALSA name shows whether or not the camera is there.
+    try {
+      if (!audio_options_.device.empty()) {
+        microphones_device_ = std::make_unique<device::AlsaCapture>(audio_options_, clock, log);
+        microphones_device_->start();
+      }
+      camera_device_ = std::make_unique<device::OpenNiCamera>(rgbd_options_, clock, log);
+      camera_device_->start();
+    } catch (const std::runtime_error& e) {
+      stop_device();
+      throw Error(SACCADE_ERROR_DEVICE, e.what());
+    }
+  }
+
+  // Keeps the counts of the devices it closes, so that they survive a stop/start.
+  void stop_device() {
+    if (camera_device_) {
+      camera_device_->stop();
+      const auto c = camera_device_->counts();
+      camera_before_.frames += c.frames, camera_before_.dropped += c.dropped;
+      camera_before_.unpaired += c.unpaired, camera_before_.bad += c.bad;
+      camera_before_.reconnects += c.reconnects;
+    }
+    if (microphones_device_) {
+      microphones_device_->stop();
+      const auto a = microphones_device_->counts();
+      audio_before_.frames += a.frames, audio_before_.overruns += a.overruns;
+      audio_before_.dropped += a.dropped, audio_before_.reconnects += a.reconnects;
+    }
+    camera_device_.reset();
+    microphones_device_.reset();
+  }
+
+  saccade_status_t process_device(Context& ctx) {
+    start_device();
+    bool emitted = false;
+    const auto next = camera_device_->pop(device_frame_);
+    if (next == device::OpenNiCamera::Next::frame) {
+      const int64_t ts = device_frame_.timestamp_ns;
+      for (const auto& [port, image, format] :
+           {std::tuple{"color", &device_frame_.color, SACCADE_PIXEL_BGR8},
+            std::tuple{"depth", &device_frame_.depth, SACCADE_PIXEL_DEPTH16}})
+        if (!image->empty())
+          write_image(ctx, port, *image, format, ts, mount_)
+              .set_intrinsics(intrinsics_of(xtion_camera(image->cols, image->rows)));
+      emitted = true;
+    }
+    uint32_t frames = 0;
+    int64_t audio_ts = 0;
+    if (microphones_device_ && microphones_device_->take(device_audio_, frames, audio_ts) &&
+        frames > 0) {
+      audio_ts = std::max(audio_ts, last_audio_ts_ + 1);  // monotonic even across a gap
+      last_audio_ts_ = audio_ts;
+      auto audio = ctx.alloc_audio("audio", microphones_device_->rate(),
+                                   microphones_device_->channels(), frames);
+      std::copy(device_audio_.begin(),
+                device_audio_.begin() + std::ptrdiff_t(frames) * microphones_device_->channels(),
+                audio->data);
+      audio.packet->timestamp_ns = audio_ts;
+      set_frame_id(audio.packet, microphones_);
+      emitted = true;
+    }
+    if (emitted) return SACCADE_OK;
+    return next == device::OpenNiCamera::Next::end ? SACCADE_END_OF_STREAM : SACCADE_TRY_AGAIN;
+  }
+
   Backend backend_;
   std::string mount_, microphones_;
   bool noise_;
@@ -327,6 +502,17 @@ class Xtion : public Node {
   uint64_t frame_ = 0, passes_ = 0;
 
   cv::Mat color_frame_, depth_mm_;
+
+  // device
+  device::RgbdOptions rgbd_options_;
+  device::AlsaOptions audio_options_;
+  std::unique_ptr<device::OpenNiCamera> camera_device_;
+  std::unique_ptr<device::AlsaCapture> microphones_device_;
+  device::OpenNiCamera::Counts camera_before_;
+  device::AlsaCapture::Counts audio_before_;
+  device::RgbdFrame device_frame_;
+  std::vector<float> device_audio_;
+  int64_t last_audio_ts_ = 0;
 };
 
 }  // namespace

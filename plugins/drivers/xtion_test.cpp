@@ -1,8 +1,8 @@
 // Tests of saccade.drivers.xtion through the plugin ABI: the sim backend's sizes, formats,
 // intrinsics (the 58° × 45° model computed here), timestamps and audio block lengths; the
 // truth documents and objects agreeing with each other and with the scene (the walker's
-// position); determinism; the device backend's refusal; parameter errors. The file backend is
-// covered by the record/replay round trip (roundtrip_test.cpp).
+// position); determinism; parameter errors. The file backend is covered by the record/replay
+// round trip (roundtrip_test.cpp), the device backend by xtion_device_test.cpp.
 #include "test_scene.hpp"
 
 #include <nlohmann/json.hpp>
@@ -136,11 +136,9 @@ TEST_CASE("xtion sim: the same seed gives the same bytes, another seed other noi
   CHECK(rd[0][kColor]->timestamp_ns == ra[2][kColor]->timestamp_ns);
 }
 
-TEST_CASE("xtion: the device backend and bad params are refused with clear messages") {
+TEST_CASE("xtion: bad params are refused with clear messages") {
   const fs::path dir = scratch_dir("xtion_errors");
   Harness h;
-  const std::string device = h.create_error(kXtionId, {{"backend", "device"}});
-  CHECK(contains(device, "backend 'device' is not available yet in this build: use sim or file"));
   CHECK(contains(h.create_error(kXtionId, {}), "needs param 'scene'"));
   CHECK(contains(h.create_error(kXtionId, {{"backend", "file"}}), "needs param 'color'"));
   CHECK(contains(h.create_error(kXtionId, {{"backend", "file"}, {"color", (dir / "none").string()}}),
