@@ -1,6 +1,7 @@
 // saccade.drivers.pantilt — a color camera on a pan-tilt unit (modelled on a Directed Perception
 // PTU-46: pan ±159°, tilt −47° to +31°), steered by absolute pan/tilt targets with slew-rate
-// limits; rendered from a scene (`sim`) or read from recordings (`file`).
+// limits; rendered from a scene (`sim`), read from recordings (`file`), or a real unit (`device`:
+// a FLIR / Directed Perception PTU over its ASCII protocol and a camera through VideoCapture).
 //
 // Ports:
 //   in  command   vector (optional): absolute targets in degrees, [pan, tilt], or named
@@ -27,7 +28,23 @@
 //   states                      file: JSON lines of the state port (jsonl_writer); without it
 //                               the state is constant at initial_pan / initial_tilt
 //   truth                       file: JSON lines of the truth port
-// Timestamps: frame i at i·1e9/fps (file: the recorded state or truth timestamps if given).
+//   address, baud               device: the PTU, "tcp://HOST:PORT" (serial-to-Ethernet adapter,
+//                               `saccade emulate ptu`) or a serial port "/dev/ttyUSB0"
+//                               ("serial:/dev/ttyUSB0?baud=9600"); baud default 9600
+//   camera                      device: /dev/videoN, a camera index, or a URL / pipeline that
+//                               VideoCapture opens (an IP camera's MJPEG stream)
+//   latency, timeout            device: seconds between exposure and reception (subtracted from
+//                               the host clock at reception); the PTU's reply timeout
+// Timestamps: frame i at i·1e9/fps (file: the recorded state or truth timestamps if given;
+// device: the host's steady clock when the frame arrived, minus `latency`).
+// Device backend: the limits and speeds are sent to the unit (its own limits are queried and
+// the tighter ones used), and it starts at initial_pan/initial_tilt. A PTU thread applies the
+// newest command and polls the positions (integer counts: arrived = equal counts); a camera
+// thread grabs frames. process() returns the newest frame with the state the unit reported at
+// or before the frame's time, or SACCADE_TRY_AGAIN; no truth. A unit or camera lost is reopened
+// with bounded exponential backoff while the graph keeps running; every change of state is
+// logged once; counters: ptu_errors, ptu_timeouts, ptu_garbled, reconnects, frames,
+// dropped_frames, camera_failures.
 // The runner steps this node like a source when its command arrives through a `delay: 1` edge
 // (the usual feedback loop from a gaze controller).
 //
@@ -37,15 +54,426 @@
 //     params: { backend: sim, scene: ../scenes/apartment.yaml, pan_speed: 60 }
 #include "driver_support.hpp"
 
+#include "device/ptu_protocol.hpp"
+
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
 #include <algorithm>
+#include <array>
+#include <atomic>
+#include <condition_variable>
+#include <deque>
+#include <memory>
+#include <mutex>
+#include <thread>
 
 namespace saccade::drivers {
 namespace {
 
 constexpr const char* kPantilt = "saccade.drivers.pantilt";
+
+// --- device backend: a PTU on a ByteLink and a camera through VideoCapture --------------------
+
+struct PtuDeviceSettings {
+  std::string address;  // as given; parsed by device::parse_link_address
+  int baud = 9600;
+  std::string camera;
+  double latency_s = 0, timeout_s = 0.5, fps = 30;
+  int width = 640, height = 480;
+  double pan_min, pan_max, tilt_min, tilt_max, pan_speed, tilt_speed, initial_pan, initial_tilt;
+};
+
+// What the unit reported: positions (counts) and the targets it was moving to, at reception.
+struct PtuSample {
+  int64_t t_ns = 0;
+  int32_t pan = 0, tilt = 0, target_pan = 0, target_tilt = 0;
+  double pan_deg = 0, tilt_deg = 0, pan_rate = 0, tilt_rate = 0;  // deg, deg/s
+};
+
+int64_t pantilt_steady_now_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
+// The PTU and the camera of the device backend, each served by its own thread, reconnecting
+// with bounded exponential backoff. [process] for take_frame/set_targets/notes, [any-thread]
+// for the counters.
+class PtuCameraDevice {
+ public:
+  explicit PtuCameraDevice(PtuDeviceSettings s)
+      : s_(std::move(s)), link_(device::parse_link_address(s_.address, s_.baud)), ptu_(link_, timeout(), /*attempts=*/3) {}
+  ~PtuCameraDevice() { stop(); }
+
+  // Opens both devices once (a failure is one clear line), sends limits, speeds and the
+  // initial position, then starts the threads.
+  void start() {
+    try {
+      // A unit that answers but garbles its replies now and then gets a second and third try;
+      // one that cannot be reached (LinkError) does not.
+      for (int attempt = 1;; ++attempt) {
+        try {
+          connect_ptu();
+          break;
+        } catch (const device::LinkError&) {
+          throw;
+        } catch (const std::runtime_error&) {
+          if (attempt >= 3) throw;
+        }
+      }
+      publish_ptu_counters();
+    } catch (const device::LinkInterrupted&) {
+      throw;
+    } catch (const std::exception& e) {
+      throw Error(SACCADE_ERROR_DEVICE,
+                  std::string(kPantilt) + ": backend device: cannot use the PTU at '" +
+                      s_.address + "': " + e.what() +
+                      " (check the address, that the unit is powered and cabled, the baud rate; "
+                      "for a serial port: membership of group dialout or a udev rule)");
+    }
+    if (!open_camera())
+      throw Error(SACCADE_ERROR_DEVICE,
+                  std::string(kPantilt) + ": backend device: cannot open the camera '" + s_.camera +
+                      "' with OpenCV VideoCapture (" + camera_tried() +
+                      "; check that it exists (v4l2-ctl --list-devices), membership of group "
+                      "video or a udev rule, the cable; for a URL that the stream is served)");
+    stopping_ = false;
+    ptu_thread_ = std::thread([this] { run_ptu(); });
+    camera_thread_ = std::thread([this] { run_camera(); });
+  }
+
+  // Wakes both threads (a blocked read returns at once on the PTU, within the read timeout on
+  // the camera) and joins them.
+  void stop() {
+    {
+      std::lock_guard lock(mutex_);  // so that no thread misses the wake-up between test and wait
+      stopping_ = true;
+    }
+    link_.interrupt();
+    wake_.notify_all();
+    if (ptu_thread_.joinable()) ptu_thread_.join();
+    if (camera_thread_.joinable()) camera_thread_.join();
+    link_.close();
+    link_.clear_interrupt();
+    capture_.release();
+  }
+
+  // The newest target in degrees (already clamped to the params' limits).
+  void set_targets(double pan, double tilt) {
+    std::lock_guard lock(mutex_);
+    wanted_pan_ = pan;
+    wanted_tilt_ = tilt;
+    targets_changed_ = true;
+    wake_.notify_all();
+  }
+
+  // The newest frame not yet taken, its timestamp and the unit's state at that time; waits up
+  // to `wait` for one.
+  bool take_frame(cv::Mat& image, int64_t& timestamp_ns, std::optional<PtuSample>& state,
+                  std::chrono::milliseconds wait) {
+    std::unique_lock lock(mutex_);
+    if (!frame_ready_.wait_for(lock, wait, [&] { return frame_seq_ != taken_seq_; })) return false;
+    cv::swap(image, newest_);
+    timestamp_ns = newest_ns_;
+    taken_seq_ = frame_seq_;
+    state.reset();
+    for (auto it = samples_.rbegin(); it != samples_.rend(); ++it)
+      if (it->t_ns <= timestamp_ns) {
+        state = *it;
+        break;
+      }
+    if (!state && !samples_.empty()) state = samples_.front();
+    return true;
+  }
+
+  // Log lines of the threads' state changes, for the caller to log from [process].
+  std::vector<std::pair<int32_t, std::string>> take_notes() {
+    std::lock_guard lock(mutex_);
+    return std::exchange(notes_, {});
+  }
+
+  std::vector<Counter> counters() const {
+    return {{"ptu_errors", ptu_errors_.load(), "commands the PTU refused with '!' (error replies)"},
+            {"ptu_timeouts", ptu_timeouts_.load(), "PTU commands without a reply in time"},
+            {"ptu_garbled", ptu_garbled_.load(),
+             "PTU replies with noise, unreadable values or lines that were not replies"},
+            {"reconnects", reconnects_.load(), "times the PTU or the camera was opened again"},
+            {"frames", frames_.load(), "camera frames received"},
+            {"dropped_frames", dropped_.load(), "frames replaced by a newer one before use"},
+            {"camera_failures", camera_failures_.load(),
+             "camera reads or opens that failed (stream ended, device gone)"}};
+  }
+
+ private:
+  std::chrono::milliseconds timeout() const {
+    return std::chrono::milliseconds(std::max<int64_t>(10, std::llround(s_.timeout_s * 1000)));
+  }
+
+  // A state change of one of the devices, logged once (not once per failed attempt).
+  void note(std::string& last, const std::string& key, int32_t level, const std::string& line) {
+    if (last == key) return;
+    last = key;
+    std::lock_guard lock(mutex_);
+    notes_.emplace_back(level, std::string(kPantilt) + ": " + line);
+  }
+
+  // Waits up to `d` or until stopping (or, with `on_command`, until a new target arrives).
+  void pause(std::chrono::milliseconds d, bool on_command = false) {
+    std::unique_lock lock(mutex_);
+    wake_.wait_for(lock, d, [&] { return stopping_.load() || (on_command && targets_changed_); });
+  }
+
+  // Connects, initializes and configures the unit: the tighter limits, the speeds, the first
+  // target (the initial position, or the newest command after a reconnection).
+  void connect_ptu() {
+    link_.close();
+    link_.open(std::chrono::milliseconds(2000));
+    ptu_.initialize();
+    sent_pan_ = sent_tilt_ = INT32_MIN;  // a unit met again gets its targets again
+    const double pr = ptu_.pan_resolution_arcsec(), tr = ptu_.tilt_resolution_arcsec();
+    const auto inward = [](double deg, double res, bool upper) {
+      const double c = deg * 3600.0 / res;
+      return int32_t(upper ? std::floor(c + 1e-9) : std::ceil(c - 1e-9));
+    };
+    pan_lo_ = std::max(ptu_.pan_min(), inward(s_.pan_min, pr, false));
+    pan_hi_ = std::min(ptu_.pan_max(), inward(s_.pan_max, pr, true));
+    tilt_lo_ = std::max(ptu_.tilt_min(), inward(s_.tilt_min, tr, false));
+    tilt_hi_ = std::min(ptu_.tilt_max(), inward(s_.tilt_max, tr, true));
+    if (pan_lo_ > pan_hi_ || tilt_lo_ > tilt_hi_)
+      throw std::runtime_error("the unit's limits (pan " + std::to_string(ptu_.pan_min()) + ".." +
+                               std::to_string(ptu_.pan_max()) + ", tilt " +
+                               std::to_string(ptu_.tilt_min()) + ".." + std::to_string(ptu_.tilt_max()) +
+                               " counts) do not overlap the params' limits");
+    if (ptu_.pan_min() > inward(s_.pan_min, pr, false) || ptu_.pan_max() < inward(s_.pan_max, pr, true) ||
+        ptu_.tilt_min() > inward(s_.tilt_min, tr, false) || ptu_.tilt_max() < inward(s_.tilt_max, tr, true))
+      note(limits_note_, "tighter", SACCADE_LOG_WARNING,
+           "the PTU's own limits (pan " + fmt_deg(ptu_.pan_deg(ptu_.pan_min())) + ".." +
+               fmt_deg(ptu_.pan_deg(ptu_.pan_max())) + ", tilt " +
+               fmt_deg(ptu_.tilt_deg(ptu_.tilt_min())) + ".." +
+               fmt_deg(ptu_.tilt_deg(ptu_.tilt_max())) +
+               " deg) are tighter than the params': targets are clamped to them");
+    int32_t pan_speed = ptu_.pan_counts(s_.pan_speed), tilt_speed = ptu_.tilt_counts(s_.tilt_speed);
+    try {  // the upper speeds (PU, TU): not every firmware answers them
+      pan_speed = int32_t(std::min<int64_t>(pan_speed, ptu_.query_integer("PU")));
+      tilt_speed = int32_t(std::min<int64_t>(tilt_speed, ptu_.query_integer("TU")));
+    } catch (const device::PtuError&) {
+    }
+    ptu_.set_speed_counts(pan_speed, tilt_speed);
+    {
+      std::lock_guard lock(mutex_);
+      if (!have_wanted_) {
+        wanted_pan_ = s_.initial_pan;
+        wanted_tilt_ = s_.initial_tilt;
+        have_wanted_ = true;
+      }
+      targets_changed_ = true;
+    }
+    apply_targets();
+    poll();
+  }
+
+  static std::string fmt_deg(double d) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.2f", d);
+    return b;
+  }
+
+  void apply_targets() {
+    double pan, tilt;
+    {
+      std::lock_guard lock(mutex_);
+      if (!targets_changed_) return;
+      targets_changed_ = false;
+      pan = wanted_pan_;
+      tilt = wanted_tilt_;
+    }
+    const int32_t p = std::clamp(ptu_.pan_counts(pan), pan_lo_, pan_hi_);
+    const int32_t t = std::clamp(ptu_.tilt_counts(tilt), tilt_lo_, tilt_hi_);
+    try {
+      if (p != sent_pan_) ptu_.move_pan_counts(p);
+      sent_pan_ = p;
+      if (t != sent_tilt_) ptu_.move_tilt_counts(t);
+      sent_tilt_ = t;
+    } catch (...) {
+      std::lock_guard lock(mutex_);
+      targets_changed_ = true;  // not (all) sent: again on the next round
+      throw;
+    }
+  }
+
+  void poll() {
+    const auto [pan, tilt] = ptu_.position_counts();
+    PtuSample s;
+    s.t_ns = pantilt_steady_now_ns();
+    s.pan = pan;
+    s.tilt = tilt;
+    s.target_pan = sent_pan_;
+    s.target_tilt = sent_tilt_;
+    s.pan_deg = ptu_.pan_deg(pan);
+    s.tilt_deg = ptu_.tilt_deg(tilt);
+    std::lock_guard lock(mutex_);
+    if (!samples_.empty()) {
+      const PtuSample& prev = samples_.back();
+      const double dt = double(s.t_ns - prev.t_ns) * 1e-9;
+      if (dt > 0) {
+        s.pan_rate = (s.pan_deg - prev.pan_deg) / dt;
+        s.tilt_rate = (s.tilt_deg - prev.tilt_deg) / dt;
+      }
+    }
+    samples_.push_back(s);
+    if (samples_.size() > 512) samples_.pop_front();
+  }
+
+  void run_ptu() {
+    device::Backoff backoff;
+    bool connected = true;
+    while (!stopping_) {
+      try {
+        if (!connected) {
+          connect_ptu();
+          connected = true;
+          ++reconnects_;
+          note(ptu_note_, "ok", SACCADE_LOG_INFO, "PTU '" + s_.address + "' is back");
+        }
+        apply_targets();
+        poll();
+        note(ptu_note_, "ok", SACCADE_LOG_INFO, "PTU '" + s_.address + "' answers again");
+        backoff.reset();
+        publish_ptu_counters();
+        pause(std::chrono::milliseconds(10), true);
+      } catch (const device::LinkInterrupted&) {
+        return;
+      } catch (const device::PtuError& e) {
+        // Refused three times in a row (the client retries): log it, keep going.
+        publish_ptu_counters();
+        note(ptu_note_, "error " + e.reply, SACCADE_LOG_WARNING, e.what());
+        pause(backoff.next());
+      } catch (const std::exception& e) {
+        // LinkError, or replies lost or unreadable three times in a row: start afresh.
+        publish_ptu_counters();
+        if (stopping_) return;
+        note(ptu_note_, "away", SACCADE_LOG_WARNING,
+             "PTU '" + s_.address + "' lost: " + e.what() + "; reconnecting");
+        connected = false;
+        pause(backoff.next());
+      }
+    }
+  }
+
+  void publish_ptu_counters() {
+    ptu_errors_ = ptu_.error_replies();
+    ptu_timeouts_ = ptu_.timeouts();
+    ptu_garbled_ = ptu_.bad_replies() + ptu_.discarded_lines() + ptu_.noisy_replies();
+  }
+
+  static bool is_index(const std::string& c) {
+    return !c.empty() && c.size() < 4 &&
+           std::all_of(c.begin(), c.end(), [](unsigned char ch) { return std::isdigit(ch); });
+  }
+
+  std::string camera_tried() const {
+    const std::string& c = s_.camera;
+    if (is_index(c)) return "tried camera index " + c;
+    if (c.rfind("/dev/", 0) == 0) return "tried V4L2 on " + c;
+    if (c.find("://") != std::string::npos) return "tried FFmpeg on the URL";
+    return "tried every backend OpenCV has";
+  }
+
+  bool open_camera() {
+    capture_.release();
+    const std::string& c = s_.camera;
+    bool ok = false;
+    if (is_index(c)) {
+      ok = capture_.open(std::stoi(c), cv::CAP_ANY);
+    } else if (c.rfind("/dev/", 0) == 0) {
+      ok = capture_.open(c, cv::CAP_V4L2);
+    } else if (c.find("://") != std::string::npos) {
+      // Bounded open and read, so that stop() never waits on a stream that went silent.
+      ok = capture_.open(c, cv::CAP_FFMPEG,
+                         {cv::CAP_PROP_OPEN_TIMEOUT_MSEC, 3000, cv::CAP_PROP_READ_TIMEOUT_MSEC, 1000});
+      return ok;
+    } else {
+      ok = capture_.open(c, cv::CAP_ANY);
+    }
+    if (ok) {
+      capture_.set(cv::CAP_PROP_FRAME_WIDTH, s_.width);
+      capture_.set(cv::CAP_PROP_FRAME_HEIGHT, s_.height);
+      capture_.set(cv::CAP_PROP_FPS, s_.fps);
+    }
+    return ok;
+  }
+
+  void run_camera() {
+    device::Backoff backoff;
+    cv::Mat frame;
+    const int64_t latency_ns = std::llround(s_.latency_s * 1e9);
+    while (!stopping_) {
+      if (!capture_.isOpened()) {
+        if (!open_camera()) {
+          ++camera_failures_;
+          pause(backoff.next());
+          continue;
+        }
+        backoff.reset();
+        ++reconnects_;
+        note(camera_note_, "ok", SACCADE_LOG_INFO, "camera '" + s_.camera + "' is back");
+      }
+      if (!capture_.read(frame) || frame.empty()) {
+        if (stopping_) return;
+        ++camera_failures_;
+        capture_.release();
+        note(camera_note_, "away", SACCADE_LOG_WARNING,
+             "camera '" + s_.camera + "' delivers no frames (unplugged, or the stream ended); "
+             "reopening");
+        continue;
+      }
+      const int64_t t = pantilt_steady_now_ns() - latency_ns;
+      if (frame.type() != CV_8UC3) {
+        cv::Mat bgr;
+        if (frame.channels() == 1) cv::cvtColor(frame, bgr, cv::COLOR_GRAY2BGR);
+        else if (frame.channels() == 4) cv::cvtColor(frame, bgr, cv::COLOR_BGRA2BGR);
+        else frame.convertTo(bgr, CV_8UC3);
+        frame = bgr;
+      }
+      ++frames_;
+      {
+        std::lock_guard lock(mutex_);
+        if (frame_seq_ != taken_seq_) ++dropped_;
+        cv::swap(newest_, frame);
+        newest_ns_ = t;
+        ++frame_seq_;
+      }
+      frame_ready_.notify_all();
+    }
+  }
+
+  PtuDeviceSettings s_;
+  device::ByteLink link_;
+  device::PtuClient ptu_;
+  cv::VideoCapture capture_;
+  std::thread ptu_thread_, camera_thread_;
+  std::atomic<bool> stopping_{false};
+
+  std::mutex mutex_;  // guards what follows up to the counters
+  std::condition_variable wake_, frame_ready_;
+  double wanted_pan_ = 0, wanted_tilt_ = 0;
+  bool have_wanted_ = false, targets_changed_ = false;
+  std::deque<PtuSample> samples_;
+  cv::Mat newest_;
+  int64_t newest_ns_ = 0;
+  uint64_t frame_seq_ = 0, taken_seq_ = 0;
+  std::vector<std::pair<int32_t, std::string>> notes_;
+
+  // PTU thread only.
+  int32_t pan_lo_ = 0, pan_hi_ = 0, tilt_lo_ = 0, tilt_hi_ = 0;
+  int32_t sent_pan_ = INT32_MIN, sent_tilt_ = INT32_MIN;
+  std::string ptu_note_ = "ok", camera_note_ = "ok", limits_note_;
+
+  std::atomic<uint64_t> ptu_errors_{0}, ptu_timeouts_{0}, ptu_garbled_{0}, reconnects_{0},
+      frames_{0}, dropped_{0}, camera_failures_{0};
+};
 
 class PanTilt : public Node {
  public:
@@ -57,7 +485,7 @@ class PanTilt : public Node {
         .vendor("Saccade")
         .license("Apache-2.0")
         .kind(SACCADE_KIND_FILTER)
-        .tags({"driver", "camera", "pan-tilt", "sim"})
+        .tags({"driver", "camera", "pan-tilt", "sim", "device"})
         .flags(SACCADE_NODE_DETERMINISTIC | SACCADE_NODE_STEPPED)
         .input(Port::of("command", SACCADE_TYPE_VECTOR)
                    .optional()
@@ -85,12 +513,24 @@ class PanTilt : public Node {
         .param(Param::Float("initial_tilt", 0.0).range(-90, 90).unit("deg").doc("Tilt at frame 0."))
         .param(Param::Path("image").doc("file: a video file or a folder of images."))
         .param(Param::Path("states").doc("file: JSON lines of the state port (jsonl_writer)."))
-        .param(Param::Path("truth").doc("file: JSON lines of the truth port (jsonl_writer)."));
+        .param(Param::Path("truth").doc("file: JSON lines of the truth port (jsonl_writer)."))
+        .param(Param::String("address", "").doc(
+            "device: the PTU, tcp://HOST:PORT (serial-to-Ethernet adapter, `saccade emulate "
+            "ptu`), a serial port /dev/ttyUSB0 or serial:/dev/ttyUSB0?baud=9600."))
+        .param(Param::Int("baud", 9600).range(300, 4000000).doc(
+            "device: baud rate of a serial PTU given without ?baud= (PTU-46 default 9600)."))
+        .param(Param::String("camera", "").doc(
+            "device: the camera, /dev/videoN (V4L2), an index, or a URL/pipeline VideoCapture "
+            "opens (an IP camera's http://.../stream.mjpg)."))
+        .param(Param::Float("latency", 0.0).range(0, 10).unit("s").doc(
+            "device: time from exposure to reception, subtracted from the reception time."))
+        .param(Param::Float("timeout", 0.5).range(0.01, 30).unit("s").doc(
+            "device: how long to wait for the PTU's reply to a command."));
     return d;
   }
 
   explicit PanTilt(const Params& p)
-      : backend_(read_backend(p, kPantilt)),
+      : backend_(read_backend(p, kPantilt, /*device_supported=*/true)),
         mount_(p.get_string("mount")),
         noise_(p.get_bool("noise")),
         fps_(p.get_float("fps")),
@@ -129,10 +569,49 @@ class PanTilt : public Node {
       } catch (const std::exception& e) {
         throw std::invalid_argument(std::string(kPantilt) + ": " + e.what());
       }
-    } else {
+    } else if (backend_ == Backend::file) {
       open_files(p);
+    } else {
+      PtuDeviceSettings s;
+      s.address = p.get_string("address");
+      s.camera = p.get_string("camera");
+      if (s.address.empty() || s.camera.empty())
+        throw std::invalid_argument(std::string(kPantilt) +
+                                    ": backend 'device' needs params 'address' (the PTU: "
+                                    "tcp://HOST:PORT or /dev/ttyUSB0) and 'camera' (/dev/video0, "
+                                    "an index, or a stream URL)");
+      s.baud = int(p.get_int("baud"));
+      s.latency_s = p.get_float("latency");
+      s.timeout_s = p.get_float("timeout");
+      s.fps = fps_;
+      s.width = w;
+      s.height = h;
+      s.pan_min = pan_min_;
+      s.pan_max = pan_max_;
+      s.tilt_min = tilt_min_;
+      s.tilt_max = tilt_max_;
+      s.pan_speed = pan_speed_;
+      s.tilt_speed = tilt_speed_;
+      s.initial_pan = initial_pan_;
+      s.initial_tilt = initial_tilt_;
+      try {
+        device_ = std::make_unique<PtuCameraDevice>(std::move(s));
+      } catch (const std::invalid_argument& e) {  // the address
+        throw std::invalid_argument(std::string(kPantilt) + ": param 'address': " + e.what());
+      }
     }
     reset();
+  }
+
+  void start() {
+    if (device_) device_->start();
+  }
+  void stop() {
+    if (device_) device_->stop();
+  }
+
+  std::vector<Counter> counters() const override {
+    return device_ ? device_->counters() : std::vector<Counter>{};
   }
 
   void reset() {
@@ -147,7 +626,11 @@ class PanTilt : public Node {
 
   saccade_status_t process(Context& ctx) {
     const Input command = ctx.input("command");
-    if (command.present()) take_command(command.latest());
+    if (command.present()) {
+      take_command(command.latest());
+      if (device_) device_->set_targets(target_pan_, target_tilt_);
+    }
+    if (backend_ == Backend::device) return process_device(ctx);
     return backend_ == Backend::sim ? process_sim(ctx) : process_file(ctx);
   }
 
@@ -207,10 +690,13 @@ class PanTilt : public Node {
   }
 
   void write_state(Context& ctx, int64_t ts) {
+    const double moving = (pan_ != target_pan_ || tilt_ != target_tilt_) ? 1.0 : 0.0;
+    write_state_values(ctx, ts, {pan_, tilt_, pan_rate_, tilt_rate_, moving});
+  }
+
+  void write_state_values(Context& ctx, int64_t ts, const std::array<double, 5>& values) {
     static const char* names[] = {"pan", "tilt", "pan_speed", "tilt_speed", "moving"};
     auto out = ctx.alloc_vector("state", 5, true);
-    const double moving = (pan_ != target_pan_ || tilt_ != target_tilt_) ? 1.0 : 0.0;
-    const double values[] = {pan_, tilt_, pan_rate_, tilt_rate_, moving};
     for (uint32_t k = 0; k < 5; ++k) {
       out->data[k] = float(values[k]);
       std::snprintf(out->names + size_t(k) * SACCADE_NAME_SIZE, SACCADE_NAME_SIZE, "%s", names[k]);
@@ -240,6 +726,38 @@ class PanTilt : public Node {
     const json doc = sim::to_json(sim::camera_truth(world, camera_, images_, mount_));
     write_text(ctx, "truth", doc.dump(), ts, mount_);
     write_truth_objects(ctx, "truth_objects", doc, ts, mount_);
+    return SACCADE_OK;
+  }
+
+  // The configured camera scaled to the size of an image from elsewhere (a file, a device).
+  sim::PinholeCamera camera_for(const cv::Mat& image) const {
+    sim::PinholeCamera cam = camera_;
+    if (image.cols != cam.width || image.rows != cam.height) {
+      const double s = double(image.cols) / cam.width;
+      cam.fx *= s;
+      cam.fy *= s;
+      cam.cx = 0.5 * (image.cols - 1);
+      cam.cy = 0.5 * (image.rows - 1);
+    }
+    return cam;
+  }
+
+  // --- device --------------------------------------------------------------------------------
+  saccade_status_t process_device(Context& ctx) {
+    for (const auto& [level, line] : device_->take_notes()) log(level, line);
+    int64_t ts = 0;
+    std::optional<PtuSample> state;
+    // A short wait for the next frame, so that a runner polling TRY_AGAIN does not spin.
+    if (!device_->take_frame(frame_image_, ts, state, std::chrono::milliseconds(20)))
+      return SACCADE_TRY_AGAIN;
+    write_image(ctx, "image", frame_image_, SACCADE_PIXEL_BGR8, ts, mount_)
+        .set_intrinsics(intrinsics_of(camera_for(frame_image_)));
+    if (state) {
+      // Arrived = the unit's counts equal the targets' (no float comparison).
+      const bool moving = state->pan != state->target_pan || state->tilt != state->target_tilt;
+      write_state_values(ctx, ts, {state->pan_deg, state->tilt_deg, state->pan_rate,
+                                   state->tilt_rate, moving ? 1.0 : 0.0});
+    }
     return SACCADE_OK;
   }
 
@@ -304,16 +822,8 @@ class PanTilt : public Node {
         throw Error(SACCADE_ERROR_IO, std::string(kPantilt) + ": image '" + f +
                                           "': cannot read it as an image");
     }
-    sim::PinholeCamera cam = camera_;
-    if (frame_image_.cols != cam.width || frame_image_.rows != cam.height) {
-      const double s = double(frame_image_.cols) / cam.width;
-      cam.fx *= s;
-      cam.fy *= s;
-      cam.cx = 0.5 * (frame_image_.cols - 1);
-      cam.cy = 0.5 * (frame_image_.rows - 1);
-    }
     write_image(ctx, "image", frame_image_, SACCADE_PIXEL_BGR8, ts, mount_)
-        .set_intrinsics(intrinsics_of(cam));
+        .set_intrinsics(intrinsics_of(camera_for(frame_image_)));
     if (!states_.empty()) {
       const Record& r = states_[i];
       auto out = ctx.alloc_vector("state", uint32_t(r.vector.size()), !r.names.empty());
@@ -360,6 +870,8 @@ class PanTilt : public Node {
   std::vector<Record> states_, truth_;
   cv::Mat frame_image_;
   uint64_t frame_ = 0, passes_ = 0;
+
+  std::unique_ptr<PtuCameraDevice> device_;
 };
 
 }  // namespace

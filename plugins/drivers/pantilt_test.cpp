@@ -120,7 +120,7 @@ TEST_CASE("pantilt: bad commands, limits and the device backend give clear error
   const fs::path dir = scratch_dir("pantilt_errors");
   Harness h;
   CHECK(contains(h.create_error(kPantiltId, {{"backend", "device"}}),
-                 "backend 'device' is not available yet in this build: use sim or file"));
+                 "backend 'device' needs params 'address' (the PTU"));
   const std::string scene = write_test_scene(dir);
   CHECK(contains(h.create_error(kPantiltId, {{"scene", scene}, {"pan_min", "10"}, {"pan_max", "0"}}),
                  "must not exceed"));

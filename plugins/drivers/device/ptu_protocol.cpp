@@ -75,11 +75,15 @@ void PtuLineSplitter::feed(const uint8_t* data, size_t size) {
   for (size_t k = 0; k < size; ++k) {
     const char c = char(data[k]);
     if (c == '\r') continue;
-    if (buffer_.size() >= max_line_ && c != '\n') {
-      // Garbage without line ends: drop it rather than grow without bound.
-      buffer_.clear();
+    if (c == '\n') {
+      current_ = 0;
+    } else if (current_ >= max_line_) {
+      // Garbage without line ends: drop the line so far rather than grow without bound.
+      buffer_.resize(buffer_.size() - current_);
+      current_ = 0;
       ++overlong_;
     }
+    if (c != '\n') ++current_;
     buffer_ += c;
   }
 }

@@ -77,12 +77,16 @@ class PtuLineSplitter {
   explicit PtuLineSplitter(size_t max_line = 512) : max_line_(max_line) {}
   void feed(const uint8_t* data, size_t size);
   std::optional<std::string> next_line();
-  void clear() { buffer_.clear(); }
+  void clear() {
+    buffer_.clear();
+    current_ = 0;
+  }
   uint64_t overlong_lines() const { return overlong_; }
 
  private:
   std::string buffer_;
   size_t max_line_;
+  size_t current_ = 0;  // length of the line being received
   uint64_t overlong_ = 0;
 };
 

@@ -132,6 +132,7 @@ class PtuSession {
 
  private:
   void answer(const std::string& token) {
+    const bool echoing = echo_;  // the unit echoes as it receives, before it executes
     std::string reply;
     const auto command = device::parse_ptu_command(token);
     if (!command) {
@@ -142,7 +143,7 @@ class PtuSession {
       reply = execute(*command);
     }
     // With echo on, the unit sends back what it received before its reply.
-    const std::string text = (echo_ ? token + " " : std::string()) + reply + "\r\n";
+    const std::string text = (echoing ? token + " " : std::string()) + reply + "\r\n";
     connection_.reply(text);
   }
 
