@@ -3,7 +3,8 @@
 // reached in integer counts where the sim backend reaches them (within one count), the image is
 // the sim render at the same pan/tilt up to JPEG error, every injected fault (garbage, cut and
 // late replies, error replies, a dropped connection, a camera stream ending) is survived and
-// counted, and a unit or camera that cannot be opened gives one clear line.
+// counted, the node returns TRY_AGAIN while the devices are silent and stops promptly while
+// blocked on them, and a unit or camera that cannot be opened gives one clear line.
 #include "test_scene.hpp"
 
 #include "device/ptu_protocol.hpp"
@@ -100,6 +101,9 @@ class Emulator {
   }
 
   const std::string& address() const { return address_; }
+  // Freezes and thaws the emulator: a device that falls silent without closing anything.
+  void freeze() { ::kill(pid_, SIGSTOP); }
+  void thaw() { ::kill(pid_, SIGCONT); }
   // The camera as a URL VideoCapture opens: http://127.0.0.1:PORT/stream.mjpg.
   std::string camera_url() const {
     REQUIRE(camera_.rfind("tcp://", 0) == 0);
@@ -108,6 +112,7 @@ class Emulator {
 
   // Closes stdin and returns the summary line ("faults injected: …"); waits for the exit.
   std::string stop() {
+    thaw();  // a test that failed while the emulator was frozen must not hang here
     ::close(stdin_);
     std::string summary;
     for (std::string line; !(line = read_line(std::chrono::seconds(10))).empty();)
@@ -463,5 +468,41 @@ TEST_CASE("ptu emulator: power-on echo and verbose replies as the command refere
   ptu.await(std::chrono::milliseconds(3000));
   CHECK(ptu.position_counts() == std::pair<int32_t, int32_t>(-1234, 321));
   link.close();
+  emulator.stop();
+}
+
+TEST_CASE("pantilt device: while the devices are silent the node returns TRY_AGAIN, resumes "
+          "when they answer, and stops promptly while blocked on them") {
+  const fs::path dir = scratch_dir("pantilt_device_silent");
+  const std::string scene = write_static_scene(dir);
+  Emulator emulator({"--camera-listen", "tcp://127.0.0.1:0", "--scene", scene, "--no-noise",
+                     "--width", "64", "--height", "48", "--fps", "25"});
+  Harness h;
+  auto node = h.make(kNode, {{"backend", "device"}, {"address", emulator.address()},
+                             {"camera", emulator.camera_url()}, {"width", "64"}, {"height", "48"},
+                             {"timeout", "0.2"}});
+  REQUIRE(next_sample(*node, {{}}));
+  emulator.freeze();
+  // Drain what was already received, then nothing comes: TRY_AGAIN, never an error.
+  const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(1500);
+  int ok = 0, again = 0;
+  while (std::chrono::steady_clock::now() < until) {
+    const auto r = node->process({{}}, 0);
+    REQUIRE((r.status == SACCADE_OK || r.status == SACCADE_TRY_AGAIN));
+    (r.status == SACCADE_OK ? ok : again)++;
+  }
+  CHECK(again > 10);
+  CHECK(ok < 10);
+  emulator.thaw();
+  CHECK(next_sample(*node, {{}}, std::chrono::milliseconds(8000)));
+  // Frozen again: stop() must not wait for the devices.
+  emulator.freeze();
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  const auto t0 = std::chrono::steady_clock::now();
+  node->stop();
+  const double stop_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  INFO("stop took " << stop_s << " s");
+  CHECK(stop_s < 3.0);  // bounded by the camera's 1 s read timeout, not by the device
+  emulator.thaw();
   emulator.stop();
 }
