@@ -33,7 +33,7 @@
 //                GRBG | BGGR
 //   left_is_first device: the first byte of each 16-bit pixel is the left camera (default false:
 //                a Bumblebee2 in PtGrey's default little-endian mode sends the right one first)
-//   latency      device: ms subtracted from the host clock at reception
+//   latency      device: seconds subtracted from the steady clock at reception
 //   device_timeout device: a camera without a frame this long (s) is closed and reopened
 // Device backend: start() opens the camera (Format7 at its full size, the packet size set from
 // fps) or fails with one line; process() waits up to 100 ms for a frame, splits it
@@ -42,7 +42,7 @@
 // the counters (frames, bad, reconnects) show in `saccade run`. Images come at the camera's
 // size (`resolution` is for sim and file). No truth.
 // Timestamps: frame i at i·1e9/fps (file: the recorded truth timestamps if given; device: the
-// host clock at reception minus `latency`).
+// steady clock — the host clock of live runs — at reception minus `latency`).
 //
 //   stereo:
 //     plugin: saccade.drivers.bumblebee
@@ -166,8 +166,8 @@ class Bumblebee : public Node {
         .param(Param::Bool("left_is_first", false).doc(
             "device: the first byte of each 16-bit pixel is the left camera's (the Bumblebee2 "
             "in its default little-endian mode sends the right one first)."))
-        .param(Param::Float("latency", 0.0).range(0.0, 10000.0).unit("ms").doc(
-            "device: subtracted from the host clock at reception."))
+        .param(Param::Float("latency", 0.0).range(0.0, 10.0).unit("s").doc(
+            "device: subtracted from the steady clock at reception."))
         .param(Param::Float("device_timeout", 2.0).range(0.1, 600.0).unit("s").doc(
             "device: a camera without a frame this long is closed and reopened."));
     return d;
@@ -389,7 +389,7 @@ class Bumblebee : public Node {
     bayer_auto_ = bayer == "auto";
     bayer_ = bayer_auto_ ? device::BayerPattern::none : *device::parse_bayer(bayer);
     left_is_first_ = p.get_bool("left_is_first");
-    latency_ns_ = int64_t(std::llround(p.get_float("latency") * 1e6));
+    latency_ns_ = int64_t(std::llround(p.get_float("latency") * 1e9));
     silence_ns_ = int64_t(std::llround(p.get_float("device_timeout") * 1e9));
     if (!calibration.empty()) {
       try {
@@ -447,8 +447,8 @@ class Bumblebee : public Node {
       lose_device(e.what());
       return SACCADE_TRY_AGAIN;
     }
-    const int64_t received = now_ns();
-    const int64_t steady = steady_now_ns();
+    const int64_t received = steady_now_ns();  // the host clock of live runs, also when replaying
+    const int64_t steady = received;
     if (!frame) {
       if (steady - last_frame_ns_ > silence_ns_)
         lose_device(device_options_.who + ": " + stereo_device_->name() + ": no frame for " +

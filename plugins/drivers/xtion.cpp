@@ -31,7 +31,7 @@
 //                device's timestamps within half a frame either way
 //   audio_device device: ALSA capture device of the microphones ("" = no audio, e.g. "hw:1,0"
 //                or "plughw:CARD=Device"), 2 channels at `audio_rate` (default 44100)
-//   latency      device: ms subtracted from the host clock at reception
+//   latency      device: seconds subtracted from the steady clock at reception
 //   device_timeout device: a live camera silent this long (s) is closed and reopened
 // Device backend: start() opens the camera (and the microphones) or fails with one line naming
 // what was tried and what to check; threads then read frames and sample periods. process()
@@ -40,10 +40,10 @@
 // goes away is reopened with bounded exponential backoff while the graph runs on, and its
 // counters (frames, dropped, unpaired, bad, reconnects, audio_*) show in `saccade run`. No truth.
 // Timestamps: sim frame i (scene time i / fps) at i·1e9/fps ns; file: the recorded truth
-// timestamps if given, else frame k at k·1e9/fps; device: the host clock when the pair was
-// complete minus `latency`. End of stream at the scene's duration (or `end`) for sim, at the
-// end of the shortest recording for file, at the end of an .oni recording without `loop` for
-// device (a live device never ends).
+// timestamps if given, else frame k at k·1e9/fps; device: the steady clock (the host clock of
+// live runs) when the pair was complete minus `latency`. End of stream at the scene's duration
+// (or `end`) for sim, at the end of the shortest recording for file, at the end of an .oni
+// recording without `loop` for device (a live device never ends).
 //
 //   camera:
 //     plugin: saccade.drivers.xtion
@@ -59,6 +59,7 @@
 
 #include <sndfile.h>
 
+#include <chrono>
 #include <memory>
 #include <tuple>
 
@@ -120,8 +121,8 @@ class Xtion : public Node {
             "plughw:CARD=Device); empty = no audio."))
         .param(Param::Int("audio_rate", 44100).range(8000, 192000).unit("Hz").doc(
             "device: sample rate asked of the ALSA device (it may give a near one)."))
-        .param(Param::Float("latency", 0.0).range(0.0, 10000.0).unit("ms").doc(
-            "device: subtracted from the host clock at reception to stamp frames and audio."))
+        .param(Param::Float("latency", 0.0).range(0.0, 10.0).unit("s").doc(
+            "device: subtracted from the steady clock at reception to stamp frames and audio."))
         .param(Param::Float("playback_speed", 1.0).range(0.0, 100.0).doc(
             "device: .oni playback speed, 1 = as recorded, 0 = as fast as possible."))
         .param(Param::Float("device_timeout", 2.0).range(0.1, 600.0).unit("s").doc(
@@ -397,7 +398,7 @@ class Xtion : public Node {
     rgbd_options_.sync = p.get_bool("sync");
     rgbd_options_.loop = loop_;
     rgbd_options_.playback_speed = p.get_float("playback_speed");
-    rgbd_options_.latency_ns = int64_t(std::llround(p.get_float("latency") * 1e6));
+    rgbd_options_.latency_ns = int64_t(std::llround(p.get_float("latency") * 1e9));
     rgbd_options_.silence_s = p.get_float("device_timeout");
     rgbd_options_.who = who;
     audio_options_.device = p.get_string("audio_device");
@@ -409,7 +410,12 @@ class Xtion : public Node {
 
   void start_device() {
     if (camera_device_) return;
-    auto clock = [this] { return now_ns(); };
+    // Stamped with the steady clock (the host clock of live runs) also when replaying.
+    auto clock = [] {
+      return std::chrono::duration_cast<std::chrono::nanoseconds>(
+                 std::chrono::steady_clock::now().time_since_epoch())
+          .count();
+    };
     auto log = [this](int32_t level, const std::string& m) { this->log(level, m); };
     // The microphones first: a wrong ALSA name shows whether or not the camera is there.
     try {

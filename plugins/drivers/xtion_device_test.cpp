@@ -3,7 +3,7 @@
 // broken .oni recording, and an ALSA device that does not exist (ALSA's own reason computed
 // here with snd_pcm_open); and, through OpenNI2's "Dummy" device (its bundled test driver, a
 // 320x240 scene of a moving disc whose first depth row is 2000 mm and whose first color pixel
-// is pure blue), frames that flow to the ports as BGR8 and DEPTH16 pairs stamped with the host
+// is pure blue), frames that flow to the ports as BGR8 and DEPTH16 pairs stamped with the steady
 // clock minus the latency, counters, TRY_AGAIN between frames and a prompt stop.
 #include "test_scene.hpp"
 
@@ -96,7 +96,7 @@ TEST_CASE("xtion device: without a device or with bad names, start fails with on
 TEST_CASE("xtion device: OpenNI2's Dummy device streams color and depth pairs to the ports") {
   Harness h;
   auto node = h.create(kXtionDeviceId, {{"backend", "device"}, {"uri", "Dummy"}, {"resolution", "320x240"},
-                                        {"latency", "5"}});
+                                        {"latency", "0.005"}});
   const auto t0 = std::chrono::steady_clock::now();
   node->start();
   int try_again = 0;
@@ -122,7 +122,7 @@ TEST_CASE("xtion device: OpenNI2's Dummy device streams color and depth pairs to
     CHECK(cv::countNonZero(d.row(0) != 2000) == 0);
     const cv::Mat c = mat_of(r.outputs[kDevColor]);
     CHECK(c.at<cv::Vec3b>(0, 0) == cv::Vec3b(255, 0, 0));
-    // Stamped with the host clock at reception minus 5 ms: no later than now - 5 ms, and after
+    // Stamped with the steady clock at reception minus 5 ms: no later than now - 5 ms, and after
     // the device was started (minus the latency).
     const int64_t ts = r.outputs[kDevColor]->timestamp_ns;
     CHECK(r.outputs[kDevDepth]->timestamp_ns == ts);

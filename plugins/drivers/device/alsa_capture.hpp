@@ -1,7 +1,7 @@
 // Audio capture from an ALSA PCM device (an Asus Xtion's two microphones are a USB audio
 // device; OpenNI2 has no audio): opened by name ("hw:1,0", "plughw:CARD=Device"), read by a
 // thread in periods of interleaved signed 16-bit samples, converted to float, stamped with the
-// host clock at reception and queued for the node. A device that goes away is reopened with
+// caller's clock at reception and queued for the node. A device that goes away is reopened with
 // bounded exponential backoff; the thread logs once per state change.
 #pragma once
 
@@ -19,7 +19,8 @@ typedef struct _snd_pcm snd_pcm_t;
 
 namespace saccade::device {
 
-// The host clock in ns (saccade_host_t::now_ns) and the node's log (SACCADE_LOG_* levels).
+// A clock in ns (the nodes pass the steady clock, the host clock of live runs) and the node's
+// log (SACCADE_LOG_* levels).
 using HostClock = std::function<int64_t()>;
 using HostLog = std::function<void(int32_t level, const std::string& message)>;
 
@@ -52,7 +53,7 @@ class AlsaCapture {
   void stop();
 
   // Moves every queued sample, oldest first, into `samples` (interleaved floats in [-1, 1));
-  // `frames` is their count per channel and `timestamp_ns` the time of the first (host clock
+  // `frames` is their count per channel and `timestamp_ns` the time of the first (the clock
   // at reception, minus the buffering and the latency). False when nothing is queued. [any-thread]
   bool take(std::vector<float>& samples, uint32_t& frames, int64_t& timestamp_ns);
 

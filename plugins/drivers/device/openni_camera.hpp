@@ -1,7 +1,7 @@
 // An RGB-D camera through OpenNI2 (Asus Xtion, PrimeSense Carmine, or an .oni recording
 // through OpenNI2's own file device): color and depth streams at the configured mode,
 // depth-to-color registration and frame sync, read by a thread that pairs color with depth
-// and queues the pairs, stamped with the host clock at reception. A device that goes silent or
+// and queues the pairs, stamped with the caller's clock at reception. A device that goes silent or
 // fails is closed and reopened with bounded exponential backoff; the thread logs once per state
 // change. stop() ends the thread within one wait (waitForAnyStream with a timeout).
 #pragma once
@@ -44,7 +44,7 @@ struct RgbdOptions {
 // be empty when the device has no such stream.
 struct RgbdFrame {
   cv::Mat color, depth;
-  int64_t timestamp_ns = 0;  // host clock when the pair was complete, minus the latency
+  int64_t timestamp_ns = 0;  // the clock when the pair was complete, minus the latency
   uint64_t device_us = 0;    // the device's own timestamp of the later frame
 };
 
