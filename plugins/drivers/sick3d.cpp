@@ -1,6 +1,7 @@
 // saccade.drivers.sick3d — a SICK 2D laser scanner on a tilting (nodding) mount: 181/361/721
 // points per slice over 180°, 210/420 slices over 120°, range and reflectance in one pass; one
-// packet per full scan, rendered from a scene (`sim`) or read from organized PCD files (`file`).
+// packet per full scan, rendered from a scene (`sim`), read from organized PCD files (`file`),
+// or measured by a SICK LMS 2xx on a tilt axis driven through the pan-tilt protocol (`device`).
 //
 // Ports (outputs, one packet each per scan, timestamp = the scan's start):
 //   range        GRAY32F slices × points, metres; 0 = no reading. Row r has tilt
@@ -23,6 +24,24 @@
 //                (width × height = points × slices) with fields x y z intensity, as
 //                saccade.io.pcd_writer writes them (DATA ascii or binary)
 //   truth        file: JSON lines of the truth port (jsonl_writer)
+//   address      device: the LMS 2xx: tcp://HOST:PORT (serial-to-Ethernet adapter, emulator) or a
+//                serial port (serial:/dev/ttyUSB0?baud=9600, /dev/ttyUSB0: opened at 9600 Bd)
+//   baud         device: serial session rate the scanner is switched to (9600, 19200, 38400,
+//                500000; default 38400; not on tcp, where the adapter sets the line rate)
+//   tilt_address device: the tilt axis (FLIR/DP PTU protocol), tcp://… or a serial port
+//   tilt_speed   device: deg/s (default 60);  latency: s subtracted from the reception time
+//   reconnect_max  device: s, the longest wait between reconnection attempts (default 5)
+// Device backend: a reader thread sets up the scanner (variant 180° at the resolution of
+// `points`, continuous ranges + reflectance, mode 0x50; ranges only with reflectance 0 where
+// the scanner lacks it), then for each slice r commands the tilt to row r's tilt, waits until
+// the axis reports that position in counts, and takes the second slice telegram that begins
+// after arrival (the LMS sends a slice at the end of its sweep: the first may have been swept
+// while the axis moved). Points use the tilt reached (within half a count of the row's). The timestamp
+// is the host's steady clock at the reception of slice 0 minus `latency`. No truth ports.
+// The scanner's reading 0 is its right (azimuth −90°): column c is reading points − 1 − c.
+// A device that cannot be set up at start fails start with one line; later losses are
+// survived: process returns TRY_AGAIN, the node logs the loss and the reconnection once each
+// and reconnects with exponential backoff. Counters: see counters().
 // File backend: range = |(x, y, z)| (the beam starts at the scanner's origin), reflectance =
 // intensity; timestamps are the recorded truth timestamps if given, else k·scan_time.
 // The PCD reader is written here rather than taken from PCL to keep PCL's headers and VTK out
@@ -31,10 +50,16 @@
 //   laser:
 //     plugin: saccade.drivers.sick3d
 //     params: { scene: ../scenes/office_corridor.yaml, points: 361, slices: 210, scan_time: 2.0 }
+#include "device/ptu_protocol.hpp"
+#include "device/sick_lms2xx.hpp"
 #include "driver_support.hpp"
 
+#include <atomic>
+#include <condition_variable>
 #include <cstring>
+#include <mutex>
 #include <sstream>
+#include <thread>
 
 namespace saccade::drivers {
 namespace {
@@ -164,12 +189,25 @@ class Sick3d : public Node {
         .param(Param::Float("max_range", 30.0).range(0.5, 200).unit("m")
                    .doc("No reading beyond this range."))
         .param(Param::Path("pcd").doc("file: organized PCD scans (a file, a folder or a glob)."))
-        .param(Param::Path("truth").doc("file: JSON lines of the truth port (jsonl_writer)."));
+        .param(Param::Path("truth").doc("file: JSON lines of the truth port (jsonl_writer)."))
+        .param(Param::String("address", "").doc(
+            "device: the LMS 2xx: tcp://HOST:PORT or a serial port (serial:/dev/ttyUSB0?baud=9600 "
+            "or /dev/ttyUSB0, opened at 9600 Bd)."))
+        .param(Param::Int("baud", 38400).min(9600).max(500000).unit("Bd").doc(
+            "device: serial session rate (9600, 19200, 38400, 500000) the scanner is switched to."))
+        .param(Param::String("tilt_address", "").doc(
+            "device: the tilt axis (pan-tilt unit protocol): tcp://HOST:PORT or a serial port."))
+        .param(Param::Float("tilt_speed", 60.0).range(1, 1000).unit("deg/s")
+                   .doc("device: speed of the tilt axis between slices."))
+        .param(Param::Float("latency", 0.0).range(0, 1).unit("s")
+                   .doc("device: subtracted from the reception time for the timestamp."))
+        .param(Param::Float("reconnect_max", 5.0).range(0.1, 60).unit("s")
+                   .doc("device: longest wait between reconnection attempts."));
     return d;
   }
 
   explicit Sick3d(const Params& p)
-      : backend_(read_backend(p, kSick3d)),
+      : backend_(read_backend(p, kSick3d, /*device_supported=*/true)),
         mount_(p.get_string("mount")),
         loop_(p.get_bool("loop")) {
     scanner_.points = std::stoi(p.get_enum_label("points"));
@@ -186,6 +224,8 @@ class Sick3d : public Node {
       } catch (const std::exception& e) {
         throw std::invalid_argument(std::string(kSick3d) + ": " + e.what());
       }
+    } else if (backend_ == Backend::device) {
+      setup_device_params(p);
     } else {
       const std::string pcd = p.get_path("pcd");
       if (pcd.empty())
@@ -203,7 +243,73 @@ class Sick3d : public Node {
   }
 
   saccade_status_t process(Context& ctx) {
+    if (backend_ == Backend::device) return process_device(ctx);
     return backend_ == Backend::sim ? process_sim(ctx) : process_file(ctx);
+  }
+
+  void start() {
+    if (backend_ != Backend::device) return;
+    stopping_ = false;
+    lms_link_->clear_interrupt();
+    tilt_link_->clear_interrupt();
+    try {
+      connect_device();
+    } catch (const std::exception& e) {
+      close_device();
+      throw Error(SACCADE_ERROR_DEVICE,
+                  std::string(kSick3d) + ": backend device: " + e.what() +
+                      " (check the address and tilt_address params, that the scanner and the "
+                      "tilt unit are powered and cabled, the serial ports' permissions: group "
+                      "dialout or a udev rule, and the baud rates)");
+    }
+    info("sick3d: connected to " + lms_link_->address().text + " (tilt " +
+         tilt_link_->address().text + ")");
+    reader_ = std::thread([this] { reader_main(); });
+  }
+
+  void stop() {
+    if (backend_ != Backend::device) return;
+    {
+      std::lock_guard lock(wake_mutex_);
+      stopping_ = true;
+    }
+    wake_.notify_all();
+    lms_link_->interrupt();
+    tilt_link_->interrupt();
+    if (reader_.joinable()) reader_.join();
+    // Leave the scanner quiet (continuous output off); best effort, it may be gone.
+    lms_link_->clear_interrupt();
+    tilt_link_->clear_interrupt();
+    try {
+      if (lms_link_->is_open()) {
+        const auto bytes = device::lms2xx::build_stop_stream();
+        lms_link_->write_all(bytes.data(), bytes.size(), std::chrono::milliseconds(100));
+      }
+    } catch (const std::exception&) {
+    }
+    close_device();
+  }
+
+  ~Sick3d() override {
+    if (reader_.joinable()) stop();
+  }
+
+  std::vector<Counter> counters() const override {
+    if (backend_ != Backend::device) return {};
+    return {
+        {"scans", scans_.load(), "complete scans assembled"},
+        {"dropped_scans", dropped_scans_.load(),
+         "scans lost: not taken before the next one, or cut by a lost connection"},
+        {"bad_crc", bad_crc_.load(), "telegrams dropped for a wrong CRC-16"},
+        {"truncated", truncated_.load(), "telegrams cut short (a new one began, or bytes stopped)"},
+        {"garbage_bytes", garbage_bytes_.load(), "bytes skipped outside any telegram"},
+        {"nak", nak_.load(), "requests refused with NAK (then sent again)"},
+        {"timeouts", timeouts_.load(), "requests or slices that got no reply in time"},
+        {"status_errors", status_errors_.load(),
+         "slices dropped for an error status (error class, implausible values)"},
+        {"malformed", malformed_.load(), "measured-value telegrams whose counts do not fit"},
+        {"reconnects", reconnects_.load(), "connections re-established after a loss"},
+    };
   }
 
  private:
@@ -288,6 +394,278 @@ class Sick3d : public Node {
     }
     return SACCADE_OK;
   }
+
+
+  // --- device backend ------------------------------------------------------------------------
+
+  void setup_device_params(const Params& p) {
+    const std::string address = p.get_string("address");
+    const std::string tilt = p.get_string("tilt_address");
+    if (address.empty() || tilt.empty())
+      throw std::invalid_argument(std::string(kSick3d) + ": backend 'device' needs params "
+                                  "'address' (the LMS 2xx: tcp://HOST:PORT or a serial port such "
+                                  "as /dev/ttyUSB0) and 'tilt_address' (the tilt unit)");
+    baud_ = int(p.get_int("baud"));
+    try {
+      (void)device::lms2xx::baud_mode(baud_);
+      // The LMS 2xx and the PTU both power up at 9600 Bd.
+      lms_link_ = std::make_unique<device::ByteLink>(device::parse_link_address(address, 9600));
+      tilt_link_ = std::make_unique<device::ByteLink>(device::parse_link_address(tilt, 9600));
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(std::string(kSick3d) + ": " + e.what());
+    }
+    tilt_speed_ = p.get_float("tilt_speed");
+    latency_ns_ = int64_t(std::llround(p.get_float("latency") * 1e9));
+    reconnect_max_ = std::chrono::milliseconds(int64_t(p.get_float("reconnect_max") * 1000));
+  }
+
+  // Tilt of row r in degrees (row 0 looks up), as the sim backend renders it.
+  double row_tilt_deg(int r) const {
+    return scanner_.slices > 1 ? 60.0 - r * 120.0 / (scanner_.slices - 1) : 0.0;
+  }
+
+  // Opens both links and sets up the tilt unit and the scanner; throws with what failed.
+  void connect_device() {
+    namespace lms = device::lms2xx;
+    using std::chrono::milliseconds;
+    close_device();
+    tilt_link_->open(milliseconds(2000));
+    ptu_.emplace(*tilt_link_, milliseconds(500));
+    ptu_->initialize();
+    const int32_t top = ptu_->tilt_counts(row_tilt_deg(0));
+    const int32_t bottom = ptu_->tilt_counts(row_tilt_deg(scanner_.slices - 1));
+    if (top > ptu_->tilt_max() || bottom < ptu_->tilt_min())
+      throw std::runtime_error("the tilt unit at " + tilt_link_->address().text + " reaches " +
+                               std::to_string(ptu_->tilt_deg(ptu_->tilt_min())) + "° to " +
+                               std::to_string(ptu_->tilt_deg(ptu_->tilt_max())) +
+                               "°; the scan needs -60° to 60° (counts " + std::to_string(bottom) +
+                               " to " + std::to_string(top) + ")");
+    ptu_->set_speed_deg(tilt_speed_, tilt_speed_);
+    tilt_cps_ = std::max(1.0, tilt_speed_ * 3600.0 / ptu_->tilt_resolution_arcsec());
+
+    lms_link_->open(milliseconds(2000));
+    lms_.emplace(*lms_link_, milliseconds(500), 3);
+    seen_ = {};
+    const bool serial = lms_link_->address().kind == device::LinkAddress::Kind::serial;
+    const int opened_at = serial ? lms_link_->address().baud : 0;
+    if (serial && opened_at != baud_) {
+      // The scanner powers up at 9600 Bd; switch it to the session rate.
+      bool answered = true;
+      try {
+        lms_->change_mode(lms::build_stop_stream(), "continuous output off");
+      } catch (const lms::LmsTimeout&) {
+        answered = false;  // maybe still at the session rate of an earlier run: tried below
+      }
+      if (answered) lms_->change_mode(lms::build_baud(baud_), "baud " + std::to_string(baud_));
+      lms_link_->set_baud(baud_);
+      lms_->reset();
+    }
+    lms_->change_mode(lms::build_stop_stream(), "continuous output off");
+    const int resolution = lms::resolution_for_readings(scanner_.points);
+    const lms::VariantReply variant = lms_->set_variant(180, resolution);
+    if (!variant.accepted || lms::readings_for(variant.angle_deg, variant.resolution_centideg) !=
+                                 scanner_.points)
+      throw std::runtime_error("the LMS 2xx at " + lms_link_->address().text + " refused the "
+                               "variant 180° at " + std::to_string(resolution / 100.0) +
+                               "° for points " + std::to_string(scanner_.points) +
+                               " (it is at " + std::to_string(variant.angle_deg) + "°, " +
+                               std::to_string(variant.resolution_centideg / 100.0) +
+                               "°; an LMS 2xx has 0.25° only over 100°: use points 181 or 361)");
+    try {
+      lms_->change_mode(lms::build_stream_range_reflectance(1, uint16_t(scanner_.points)),
+                        "continuous ranges + reflectance (mode 0x50)");
+      reflectance_ok_ = true;
+    } catch (const lms::LmsError& e) {
+      if (!warned_no_reflectance_)
+        warn(std::string("sick3d: ") + e.what() +
+             ": ranges only (mode 0x24), reflectance 0 (an LMS 211/221/291 has the combined mode)");
+      warned_no_reflectance_ = true;
+      reflectance_ok_ = false;
+      lms_->change_mode(lms::build_stream_ranges(), "continuous ranges (mode 0x24)");
+    }
+    sync_counters();
+  }
+
+  void close_device() {
+    if (lms_) sync_counters();
+    lms_.reset();
+    ptu_.reset();
+    if (lms_link_) lms_link_->close();
+    if (tilt_link_) tilt_link_->close();
+  }
+
+  // Adds what the current connection's client counted since the last call.
+  void sync_counters() {
+    if (!lms_) return;
+    const auto& st = lms_->stats();
+    const ClientCounts now{st.bad_crc, st.truncated, st.garbage_bytes, lms_->naks(),
+                           lms_->timeouts(), lms_->bad_values()};
+    bad_crc_ += now.bad_crc - seen_.bad_crc;
+    truncated_ += now.truncated - seen_.truncated;
+    garbage_bytes_ += now.garbage - seen_.garbage;
+    nak_ += now.naks - seen_.naks;
+    timeouts_ += now.timeouts - seen_.timeouts;
+    malformed_ += now.malformed - seen_.malformed;
+    seen_ = now;
+  }
+
+  void reader_main() {
+    device::Backoff backoff(std::chrono::milliseconds(100), reconnect_max_);
+    bool connected = true;  // start() connected
+    while (!stopping_) {
+      try {
+        if (!connected) {
+          connect_device();
+          connected = true;
+          ++reconnects_;
+          backoff.reset();
+          info("sick3d: connected to " + lms_link_->address().text + " (tilt " +
+               tilt_link_->address().text + ")");
+        }
+        scan_forever();
+      } catch (const std::exception& e) {
+        if (stopping_) break;
+        if (connected)
+          warn("sick3d: lost " + lms_link_->address().text + " (tilt " +
+               tilt_link_->address().text + "): " + e.what() + "; reconnecting");
+        connected = false;
+      }
+      close_device();
+      if (!connected) {
+        std::unique_lock lock(wake_mutex_);
+        wake_.wait_for(lock, backoff.next(), [&] { return stopping_.load(); });
+      }
+    }
+  }
+
+  // Waits until the tilt axis reports `target` (integer counts).
+  void wait_tilt(int32_t target) {
+    const auto start = std::chrono::steady_clock::now();
+    int32_t at = ptu_->position_counts().second;
+    const double travel_s = std::abs(double(target) - at) / tilt_cps_;
+    const auto deadline = start + std::chrono::milliseconds(int64_t(1000 + 3000 * travel_s));
+    while (at != target) {
+      if (std::chrono::steady_clock::now() > deadline)
+        throw std::runtime_error("the tilt axis at " + tilt_link_->address().text +
+                                 " did not reach count " + std::to_string(target) + " (it is at " +
+                                 std::to_string(at) + ")");
+      std::this_thread::sleep_for(std::chrono::microseconds(300));
+      at = ptu_->position_counts().second;
+    }
+  }
+
+  // The next usable slice: skips error statuses and wrong sizes; throws after 4 timeouts in a
+  // row (the scanner went quiet: reconnect).
+  device::lms2xx::LmsClient::Scan next_slice() {
+    int silent = 0;
+    for (;;) {
+      auto s = lms_->read_scan(std::chrono::milliseconds(500));
+      sync_counters();
+      if (!s) {
+        ++timeouts_;
+        if (++silent >= 4)
+          throw std::runtime_error("no measured values for 2 s");
+        continue;
+      }
+      if (device::lms2xx::status_is_error(s->values.status)) {
+        ++status_errors_;
+        continue;
+      }
+      if (int(s->values.range_m.size()) != scanner_.points) {
+        ++malformed_;
+        continue;
+      }
+      return std::move(*s);
+    }
+  }
+
+  void scan_forever() {
+    const int rows = scanner_.slices, cols = scanner_.points;
+    for (;;) {
+      DeviceScan scan;
+      scan.range = cv::Mat::zeros(rows, cols, CV_32F);
+      scan.reflectance = cv::Mat::zeros(rows, cols, CV_32F);
+      scan.xyz.create(rows, cols, CV_32FC3);
+      bool started = false;
+      try {
+        for (int r = 0; r < rows; ++r) {
+          const int32_t target = ptu_->tilt_counts(row_tilt_deg(r));
+          ptu_->move_tilt_counts(target);
+          wait_tilt(target);
+          // The LMS sends a slice when its sweep ends: the first telegram after arrival may
+          // have been swept while the axis moved, the second was swept at the target.
+          lms_->drain();
+          (void)next_slice();
+          const auto slice = next_slice();
+          if (r == 0)
+            scan.timestamp_ns =
+                std::chrono::duration_cast<std::chrono::nanoseconds>(slice.received.time_since_epoch())
+                    .count() - latency_ns_;
+          started = true;
+          const double tilt = ptu_->tilt_deg(target) * kDeg;
+          const double ct = std::cos(tilt), st = std::sin(tilt);
+          for (int c = 0; c < cols; ++c) {
+            const size_t reading = size_t(cols - 1 - c);
+            float range = slice.values.range_m[reading];
+            if (!(range > 0.0f && range <= scanner_.max_range)) range = 0.0f;
+            const bool has_reflectance = reflectance_ok_ && !slice.values.reflectance.empty();
+            const float refl = range > 0 && has_reflectance ? slice.values.reflectance[reading] : 0.0f;
+            scan.range.at<float>(r, c) = range;
+            scan.reflectance.at<float>(r, c) = refl;
+            const double az = (90.0 - c * 180.0 / (cols - 1)) * kDeg;
+            scan.xyz.at<cv::Vec3f>(r, c) =
+                range > 0 ? cv::Vec3f(float(range * std::cos(az) * ct), float(range * std::sin(az)),
+                                      float(range * std::cos(az) * st))
+                          : cv::Vec3f(NAN, NAN, NAN);
+          }
+        }
+      } catch (...) {
+        if (started) ++dropped_scans_;
+        throw;
+      }
+      std::lock_guard lock(scan_mutex_);
+      if (ready_) ++dropped_scans_;
+      ready_ = std::move(scan);
+      ++scans_;
+    }
+  }
+
+  saccade_status_t process_device(Context& ctx) {
+    std::optional<DeviceScan> scan;
+    {
+      std::lock_guard lock(scan_mutex_);
+      scan.swap(ready_);
+    }
+    if (!scan) return SACCADE_TRY_AGAIN;
+    write_scan(ctx, scan->range, scan->reflectance, scan->xyz, scan->timestamp_ns);
+    return SACCADE_OK;
+  }
+
+  struct DeviceScan {
+    cv::Mat range, reflectance, xyz;
+    int64_t timestamp_ns = 0;
+  };
+  struct ClientCounts {
+    uint64_t bad_crc = 0, truncated = 0, garbage = 0, naks = 0, timeouts = 0, malformed = 0;
+  };
+
+  int baud_ = 38400;
+  double tilt_speed_ = 60, tilt_cps_ = 1;
+  int64_t latency_ns_ = 0;
+  std::chrono::milliseconds reconnect_max_{5000};
+  std::unique_ptr<device::ByteLink> lms_link_, tilt_link_;
+  std::optional<device::lms2xx::LmsClient> lms_;  // reader thread only (and start)
+  std::optional<device::PtuClient> ptu_;
+  ClientCounts seen_;
+  bool reflectance_ok_ = true, warned_no_reflectance_ = false;
+  std::thread reader_;
+  std::atomic<bool> stopping_{false};
+  std::mutex wake_mutex_;
+  std::condition_variable wake_;
+  std::mutex scan_mutex_;
+  std::optional<DeviceScan> ready_;
+  std::atomic<uint64_t> scans_{0}, dropped_scans_{0}, bad_crc_{0}, truncated_{0},
+      garbage_bytes_{0}, nak_{0}, timeouts_{0}, status_errors_{0}, malformed_{0}, reconnects_{0};
 
   Backend backend_;
   std::string mount_;

@@ -108,6 +108,6 @@ TEST_CASE("sick3d file: an ASCII PCD written by hand gives range |p| and reflect
     CHECK(contains(e.what(), "no field 'intensity'"));
   }
   CHECK(contains(h.create_error(kSick3dId, {{"backend", "device"}}),
-                 "backend 'device' is not available yet in this build: use sim or file"));
+                 "backend 'device' needs params 'address'"));
   CHECK(contains(h.create_error(kSick3dId, {{"backend", "file"}}), "needs param 'pcd'"));
 }

@@ -5,9 +5,9 @@
 // (0xC4)); the mount's tilt axis speaks the pan-tilt unit's ASCII protocol on a second port
 // (--tilt-listen: TP, TR, TN, TX, TS, A, ED/EE, FT/FV, I, R and the pan commands of a unit whose
 // pan stays at 0). Each slice is rendered by the simulator at the tilt the axis had when its
-// sweep began (the previous slice's send time: the LMS sends a slice when its sweep ends), so a
-// host that steps the tilt and takes a slice swept after each arrival gets the `sim` backend's
-// scan. Scene time is the time since the emulator started (looping over the scene's
+// sweep began (right after the previous slice was sent: the LMS sends a slice when its sweep
+// ends), so a host that steps the tilt and takes a slice swept after each arrival gets the
+// `sim` backend's scan. Scene time is the time since the emulator started (looping over the scene's
 // duration); slices stream at --slice-rate. Faults: the generic ones of serve.hpp on the scanner
 // port, and --corrupt-crc P (a telegram's CRC damaged), --error-reply P (a request answered with
 // NAK, a streamed telegram sent with status "error, implausible measured values").
@@ -365,22 +365,25 @@ class ScannerSession {
   }
 
   // Like the LMS, which sends a slice when its sweep has ended, the slice sent now was swept
-  // from the previous send on: it is rendered at the tilt the axis had then.
+  // since the previous one was sent (a late send delays the next sweep too): it is rendered at
+  // the tilt the axis had right after that send.
   void send_slice() {
     std::vector<float> range, reflectance;
-    const double swept_at = sweep_start_tilt_;
-    sweep_start_tilt_ = axis_.degrees();
-    render(swept_at, range, reflectance);
+    render(sweep_start_tilt_, range, reflectance);
     uint8_t status = lms::kStatusOk;
     if (c_.faults().roll(Fault::error_reply)) status = lms::kStatusError | lms::kStatusImplausible;
-    if (streaming_ == Stream::ranges) return send(lms::encode_measured_values(range, {}, status), false);
-    // Only the requested subrange carries reflectance; ranges are sent for every reading.
-    std::vector<uint8_t> bytes = lms::encode_measured_values(range, reflectance, status);
-    if (first_ != 1 || last_ != points_) {
+    std::vector<uint8_t> bytes;
+    if (streaming_ == Stream::ranges) {
+      bytes = lms::encode_measured_values(range, {}, status);
+    } else if (first_ == 1 && last_ == points_) {
+      bytes = lms::encode_measured_values(range, reflectance, status);
+    } else {
+      // Only the requested subrange carries reflectance; ranges are sent for every reading.
       std::vector<float> sub(reflectance.begin() + (first_ - 1), reflectance.begin() + last_);
       bytes = subrange_telegram(range, sub, status);
     }
     send(std::move(bytes), false);
+    sweep_start_tilt_ = axis_.degrees();
   }
 
   std::vector<uint8_t> subrange_telegram(const std::vector<float>& range,
