@@ -169,12 +169,14 @@ void Connection::reply(const uint8_t* data, size_t size) {
   size_t length = size;
   // A prefix of at least one byte and at least one byte short; a 1-byte reply cannot be cut.
   if (size >= 2 && faults_.roll(Fault::truncate)) length = 1 + faults_.random_below(size - 1);
-  send(data, length);
+  // Counted before sending, so that a client that has the reply also sees it counted.
   ++replies_;
   faults_.count_reply();
   const int limit = faults_.settings().disconnect_after;
-  if (limit > 0 && replies_ >= static_cast<uint64_t>(limit)) {
-    faults_.count(Fault::disconnect);
+  const bool drop = limit > 0 && replies_ >= static_cast<uint64_t>(limit);
+  if (drop) faults_.count(Fault::disconnect);
+  send(data, length);
+  if (drop) {
     dropped_ = true;
     throw ClientGone("dropped after " + std::to_string(replies_) + " replies (--disconnect-after)");
   }
@@ -307,11 +309,15 @@ void LoopbackServer::serve_tcp(const Session& session) {
     ++connections_;
     Connection connection(client, stop_fd_, false, faults_);
     bool dropped = run_session(session, connection, address_, connection.dropped_);
-    ::close(client);
-    if (!dropped) continue;
-    // The device is away: nothing listens, so connecting is refused, until down_ms passes.
+    if (!dropped) {
+      ::close(client);
+      continue;
+    }
+    // The device is away: nothing listens, so connecting is refused, until down_ms passes. The
+    // listener goes first: a client reconnecting at the drop must not land in its backlog.
     ::close(listen_fd_);
     listen_fd_ = -1;
+    ::close(client);
     if (!pause(std::chrono::milliseconds(faults_.settings().down_ms))) return;
     while (listen_fd_ < 0) {
       try {

@@ -35,8 +35,8 @@ bool stdin_can_stop() {
   return S_ISFIFO(info.st_mode) || S_ISSOCK(info.st_mode);
 }
 
-// Blocks until SIGINT, SIGTERM or (when watched) the end of stdin.
-void wait_for_stop(bool watch_stdin) {
+// SIGINT and SIGTERM write to the self-pipe from now on.
+void catch_stop_signals() {
   if (::pipe2(g_signal_pipe, O_CLOEXEC) != 0)
     throw std::runtime_error(std::string("saccade-emulate: pipe: ") + std::strerror(errno));
   struct sigaction action {};
@@ -44,6 +44,10 @@ void wait_for_stop(bool watch_stdin) {
   sigemptyset(&action.sa_mask);
   ::sigaction(SIGINT, &action, nullptr);
   ::sigaction(SIGTERM, &action, nullptr);
+}
+
+// Blocks until SIGINT, SIGTERM or (when watched) the end of stdin.
+void wait_for_stop(bool watch_stdin) {
   for (;;) {
     pollfd fds[2] = {{g_signal_pipe[0], POLLIN, 0}, {STDIN_FILENO, POLLIN, 0}};
     int ready = ::poll(fds, watch_stdin ? 2 : 1, -1);
@@ -118,6 +122,8 @@ void add_fault_option(CLI::App& command, ServeOptions& options, Fault fault,
 int serve(const std::vector<Service>& services, Faults& faults, const ServeOptions& options) {
   // A client gone mid-write must end its session with EPIPE, not the process with SIGPIPE.
   std::signal(SIGPIPE, SIG_IGN);
+  // Before the "listening" line: whoever reads it may signal us at once.
+  catch_stop_signals();
   std::vector<std::unique_ptr<device::LoopbackServer>> servers;
   std::string line = "listening on";
   for (const Service& service : services) {
