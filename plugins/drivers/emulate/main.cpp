@@ -9,10 +9,6 @@
 
 namespace saccade::emulate {
 
-// Each emulator's file may arrive separately; weak declarations let the program link either way.
-[[gnu::weak]] void add_sick_command(CLI::App& app);
-[[gnu::weak]] void add_ptu_command(CLI::App& app);
-
 namespace {
 
 void add_echo_command(CLI::App& app) {
@@ -45,8 +41,8 @@ int main(int argc, char** argv) {
                "stops on SIGINT/SIGTERM or the end of stdin and prints what it injected.",
                "saccade-emulate"};
   app.require_subcommand(1);
-  if (add_sick_command) add_sick_command(app);
-  if (add_ptu_command) add_ptu_command(app);
+  add_sick_command(app);
+  add_ptu_command(app);
   add_echo_command(app);
   try {
     app.parse(argc, argv);
