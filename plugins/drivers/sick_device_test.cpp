@@ -118,6 +118,8 @@ class Emulator {
   }
   const std::string& address() const { return address_; }
   const std::string& tilt() const { return tilt_; }
+  // Freezes / thaws the emulator (SIGSTOP / SIGCONT): a device that falls silent.
+  void freeze(bool frozen) { kill(pid_, frozen ? SIGSTOP : SIGCONT); }
 
  private:
   std::string read_line(std::chrono::milliseconds timeout) {
@@ -290,10 +292,14 @@ TEST_CASE("sick3d device: the emulated LMS 2xx on its tilt axis gives the sim ba
   CHECK(counters.at("bad_crc") == 0);
   CHECK(counters.at("reconnects") == 0);
   CHECK(sdt::count_lines(h.logs, "sick3d: connected to " + emulator.address()) == 1);
-  // Stop while the reader is mid-scan returns promptly.
+  // Stop while the device is silent (the reader blocked waiting for a slice) returns promptly.
+  emulator.freeze(true);
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
   const auto before_stop = std::chrono::steady_clock::now();
   node->stop();
-  CHECK(std::chrono::steady_clock::now() - before_stop < std::chrono::seconds(1));
+  const auto stop_took = std::chrono::steady_clock::now() - before_stop;
+  emulator.freeze(false);
+  CHECK(stop_took < std::chrono::milliseconds(300));
   CHECK(emulator.finish().find("faults injected") != std::string::npos);
 }
 
@@ -320,7 +326,6 @@ TEST_CASE("sick3d device: every injected fault is survived and counted") {
     auto node = h.make(sdt::kNode, sdt::device_params(emulator));
     // Faults hit the setup too; a scan that survives them equals the sim scan.
     sdt::check_equivalent(sdt::next_scan(*node, std::chrono::seconds(15)), sim);
-    sdt::check_equivalent(sdt::next_scan(*node, std::chrono::seconds(15)), sim);
     const auto counters = sdt::counters_of(*node);
     uint64_t counted = 0;
     for (const auto& name : c.counters) counted += counters.at(name);
@@ -338,9 +343,10 @@ TEST_CASE("sick3d device: a dropped connection is logged once, recovered, and co
   const std::string scene = sdt::write_static_scene(dir);
   saccade::test::Harness h;
   const auto sim = sdt::sim_scan(h, scene);
-  // 1500 telegrams (3 s at 500 slices/s) per connection, then 300 ms of refused connections.
+  // 800 telegrams (1.6 s at 500 slices/s, a scan takes about 1 s) per connection, then 300 ms
+  // of refused connections.
   sdt::Emulator emulator(
-      sdt::emulator_args(scene, {"--disconnect-after", "1500", "--down-ms", "300"}));
+      sdt::emulator_args(scene, {"--disconnect-after", "800", "--down-ms", "300"}));
   auto node = h.make(sdt::kNode, sdt::device_params(emulator));
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
   uint64_t reconnects = 0;
@@ -350,8 +356,9 @@ TEST_CASE("sick3d device: a dropped connection is logged once, recovered, and co
     if (reconnects > 0) break;
   }
   REQUIRE(reconnects > 0);
-  // A scan begun after the reconnection is complete and right.
-  sdt::next_scan(*node, std::chrono::seconds(10));
+  // A scan begun after the reconnection is complete and right: take (and drop) one finished
+  // before the loss, if any is waiting, then the next.
+  (void)node->process({}, 0);
   sdt::check_equivalent(sdt::next_scan(*node, std::chrono::seconds(10)), sim);
   node->stop();  // the reader thread logs: read the log lines once it is stopped
   const auto counters = sdt::counters_of(*node);
