@@ -14,7 +14,7 @@
 # A real scanner: --set laser.address=/dev/ttyUSB0 (opened at 9600 Bd, then switched to
 # laser.baud) and --set laser.tilt_address=/dev/ttyUSB1 (docs/drivers.md: wiring, permissions,
 # udev rules). The same graph with `--set laser.backend=sim --set
-# laser.scene=../scenes/office_corridor.yaml` renders the scans instead.
+# laser.scene=configs/scenes/office_corridor.yaml` renders the scans instead.
 saccade: 1
 name: sick_device
 mode: live
