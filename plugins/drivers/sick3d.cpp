@@ -250,6 +250,10 @@ class Sick3d : public Node {
   void start() {
     if (backend_ != Backend::device) return;
     stopping_ = false;
+    {
+      std::lock_guard lock(scan_mutex_);
+      ready_.reset();  // a scan of an earlier run
+    }
     lms_link_->clear_interrupt();
     tilt_link_->clear_interrupt();
     try {
