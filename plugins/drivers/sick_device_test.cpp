@@ -318,17 +318,21 @@ TEST_CASE("sick3d device: every injected fault is survived and counted") {
       {{"--truncate", "0.02"}, "truncate", {"truncated"}},
       {{"--corrupt-crc", "0.02"}, "corrupt_crc", {"bad_crc"}},
       {{"--error-reply", "0.02"}, "error_reply", {"status_errors", "nak"}},
-      {{"--late", "0.002", "--late-ms", "700"}, "late", {"timeouts"}},
+      {{"--late", "0.003", "--late-ms", "700"}, "late", {"timeouts"}},
   };
   for (const Case& c : cases) {
     CAPTURE(c.flags[0]);
     sdt::Emulator emulator(sdt::emulator_args(scene, c.flags));
     auto node = h.make(sdt::kNode, sdt::device_params(emulator));
-    // Faults hit the setup too; a scan that survives them equals the sim scan.
-    sdt::check_equivalent(sdt::next_scan(*node, std::chrono::seconds(15)), sim);
-    const auto counters = sdt::counters_of(*node);
+    // Faults hit the setup too; every scan that survives them equals the sim scan. Scans are
+    // taken until the fault has been counted (the faults are random: at most 4 scans).
     uint64_t counted = 0;
-    for (const auto& name : c.counters) counted += counters.at(name);
+    for (int scans = 0; scans < 4 && counted == 0; ++scans) {
+      sdt::check_equivalent(sdt::next_scan(*node, std::chrono::seconds(15)), sim);
+      const auto counters = sdt::counters_of(*node);
+      counted = 0;
+      for (const auto& name : c.counters) counted += counters.at(name);
+    }
     node->stop();  // the reader thread logs: read the log lines once it is stopped
     INFO(sdt::joined(h.logs));
     CHECK(counted > 0);
