@@ -185,6 +185,16 @@ void Connection::reply(const uint8_t* data, size_t size) {
 LoopbackServer::LoopbackServer(const std::string& listen, Faults& faults) : faults_(faults) {
   stop_fd_ = ::eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC);
   if (stop_fd_ < 0) throw std::runtime_error("emulator: eventfd: " + errno_text(errno));
+  try {
+    open(listen);
+  } catch (...) {
+    for (int fd : {listen_fd_, pty_master_, pty_slave_, stop_fd_})
+      if (fd >= 0) ::close(fd);  // the destructor does not run for a failed constructor
+    throw;
+  }
+}
+
+void LoopbackServer::open(const std::string& listen) {
   if (listen == "pty") {
     is_pty_ = true;
     pty_master_ = ::posix_openpt(O_RDWR | O_NOCTTY | O_CLOEXEC);

@@ -127,6 +127,7 @@ class LoopbackServer {
   uint64_t connections() const { return connections_; }
 
  private:
+  void open(const std::string& listen);  // the pty or the first listener
   void open_listener();
   void serve_pty(const Session& session);
   void serve_tcp(const Session& session);

@@ -8,6 +8,7 @@
 
 #include <doctest/doctest.h>
 
+#include <fcntl.h>
 #include <poll.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -276,7 +277,8 @@ struct Child {
   int from_stdout = -1;
   std::string buffered;
 
-  explicit Child(std::vector<std::string> arguments) {
+  // `quiet`: stderr to /dev/null (an expected usage error need not reach the test's log).
+  explicit Child(std::vector<std::string> arguments, bool quiet = false) {
     int in[2], out[2];
     REQUIRE(::pipe(in) == 0);
     REQUIRE(::pipe(out) == 0);
@@ -285,6 +287,7 @@ struct Child {
     if (pid == 0) {
       ::dup2(in[0], STDIN_FILENO);
       ::dup2(out[1], STDOUT_FILENO);
+      if (int null = ::open("/dev/null", O_WRONLY); quiet && null >= 0) ::dup2(null, STDERR_FILENO);
       ::close(in[1]);
       ::close(out[0]);
       arguments.insert(arguments.begin(), SACCADE_CLI);
@@ -379,7 +382,7 @@ TEST_CASE("serve: saccade emulate --help lists the emulators; a bad flag is a us
   CHECK(text.find("saccade-emulate") != std::string::npos);
   CHECK(text.find("echo") != std::string::npos);
 
-  Child bad({"emulate", "echo", "--garbage", "2"});
+  Child bad({"emulate", "echo", "--garbage", "2"}, /*quiet=*/true);
   while (bad.line()) {
   }
   CHECK(bad.wait() != 0);
