@@ -260,11 +260,9 @@ class Sick3d : public Node {
       connect_device();
     } catch (const std::exception& e) {
       close_device();
-      throw Error(SACCADE_ERROR_DEVICE,
-                  std::string(kSick3d) + ": backend device: " + e.what() +
-                      " (check the address and tilt_address params, that the scanner and the "
-                      "tilt unit are powered and cabled, the serial ports' permissions: group "
-                      "dialout or a udev rule, and the baud rates)");
+      throw Error(SACCADE_ERROR_DEVICE, std::string(kSick3d) + ": backend device: " +
+                                            connecting_ + ": " + e.what() +
+                                            "; check the params address, tilt_address and baud");
     }
     info("sick3d: connected to " + lms_link_->address().text + " (tilt " +
          tilt_link_->address().text + ")");
@@ -433,6 +431,7 @@ class Sick3d : public Node {
     namespace lms = device::lms2xx;
     using std::chrono::milliseconds;
     close_device();
+    connecting_ = "the tilt unit (tilt_address)";
     tilt_link_->open(milliseconds(2000));
     ptu_.emplace(*tilt_link_, milliseconds(500));
     ptu_->initialize();
@@ -447,6 +446,7 @@ class Sick3d : public Node {
     ptu_->set_speed_deg(tilt_speed_, tilt_speed_);
     tilt_cps_ = std::max(1.0, tilt_speed_ * 3600.0 / ptu_->tilt_resolution_arcsec());
 
+    connecting_ = "the LMS 2xx (address)";
     lms_link_->open(milliseconds(2000));
     lms_.emplace(*lms_link_, milliseconds(500), 3);
     seen_ = {};
@@ -654,6 +654,7 @@ class Sick3d : public Node {
   };
 
   int baud_ = 38400;
+  std::string connecting_;  // which device connect_device was setting up, for messages
   double tilt_speed_ = 60, tilt_cps_ = 1;
   int64_t latency_ns_ = 0;
   std::chrono::milliseconds reconnect_max_{5000};

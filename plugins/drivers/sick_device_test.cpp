@@ -384,10 +384,20 @@ TEST_CASE("sick3d device: no device gives one clear line at start; bad params at
       sdt::kNode, {{"backend", "device"}, {"address", "tcp://127.0.0.1:1"},
                    {"tilt_address", "tcp://127.0.0.1:1"}});
   INFO(message);
-  CHECK(message.find("saccade.drivers.sick3d: backend device:") != std::string::npos);
-  CHECK(message.find("tcp://127.0.0.1:1") != std::string::npos);
-  CHECK(message.find("check the address and tilt_address params") != std::string::npos);
+  CHECK(message.find("saccade.drivers.sick3d: backend device: the tilt unit (tilt_address): "
+                     "tcp://127.0.0.1:1") != std::string::npos);
+  CHECK(message.find("check the params address, tilt_address and baud") != std::string::npos);
   CHECK(message.find('\n') == std::string::npos);
+  {
+    // The tilt unit answers, the scanner does not: the line names the scanner.
+    sdt::Emulator emulator(sdt::emulator_args(sdt::write_static_scene(
+        saccade::test::scratch_dir("sick_device_no_scanner"))));
+    const std::string no_scanner = h.create_error(
+        sdt::kNode, {{"backend", "device"}, {"address", "tcp://127.0.0.1:1"},
+                     {"tilt_address", emulator.tilt()}});
+    CHECK(no_scanner.find("backend device: the LMS 2xx (address): tcp://127.0.0.1:1") !=
+          std::string::npos);
+  }
   CHECK(saccade::test::contains(h.create_error(sdt::kNode, {{"backend", "device"}}),
                                 "needs params 'address'"));
   CHECK(saccade::test::contains(
