@@ -36,7 +36,7 @@ enum class Backend { sim, file, device };
 inline Param backend_param() {
   return Param::Enum("backend", {"sim", "file", "device"}, "sim")
       .doc("Where the data comes from: sim (rendered from `scene`), file (recordings), device "
-           "(not available yet in this build).");
+           "(the real sensor, docs/drivers.md).");
 }
 
 // The chosen backend. `device` is refused with the message every driver gives unless the node
