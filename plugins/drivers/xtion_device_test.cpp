@@ -132,7 +132,16 @@ TEST_CASE("xtion device: OpenNI2's Dummy device streams color and depth pairs to
     previous = ts;
     CHECK(!r.outputs[kDevAudio]);  // no audio_device
   }
-  CHECK(try_again > 0);  // the device runs at 30 Hz: the node is polled between frames
+  // Pairs come at 30 Hz and at most 4 wait: polling faster than that empties the queue, and the
+  // node then says TRY_AGAIN rather than blocking.
+  bool polled_empty = try_again > 0;
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+  while (!polled_empty && std::chrono::steady_clock::now() < until) {
+    const auto r = node->process({}, 0);
+    REQUIRE((r.status == SACCADE_OK || r.status == SACCADE_TRY_AGAIN));
+    polled_empty = r.status == SACCADE_TRY_AGAIN;
+  }
+  CHECK(polled_empty);
   CHECK(xtion_counter(*node, "frames") >= 3);
   CHECK(xtion_counter(*node, "reconnects") == 0);
   CHECK(xtion_counter(*node, "bad") == 0);

@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <cctype>
 #include <chrono>
+#include <cstdlib>
 #include <filesystem>
 
 namespace saccade::device {
@@ -23,10 +24,11 @@ namespace {
 
 constexpr int kWaitMs = 100;  // longest wait of the thread: bounds how long stop() takes
 
-// OpenNI2 is one library-wide context: initialized by the first camera, shut down after the
-// last one (its initialize/shutdown are not meant to race).
+// OpenNI2 is one library-wide context, initialized by the first camera and kept for the life
+// of the process: its shutdown unloads the drivers it loaded, whose start-up allocations are
+// then lost (LeakSanitizer reports them), and a later start would load them all again.
 std::mutex g_openni_mutex;
-int g_openni_users = 0;
+bool g_openni_ready = false;
 
 std::string extended_error() {
   const char* e = openni::OpenNI::getExtendedError();
@@ -84,6 +86,7 @@ struct OpenNiCamera::Impl {
   int color_frames_in_file = 0, depth_frames_in_file = 0;  // 0 = unknown
   int color_read = 0, depth_read = 0;
   uint64_t half_period_us = 16667;
+  int mismatches_in_a_row = 0;  // pairs refused by device timestamp since the last match
   int64_t last_frame_ns = 0;  // steady clock
 };
 
@@ -199,6 +202,7 @@ void OpenNiCamera::open_device() {
     fail("cannot start the depth stream (OpenNI2: " + extended_error() + ")");
   const int fps = d.has_color ? d.color.getVideoMode().getFps() : d.depth.getVideoMode().getFps();
   d.half_period_us = uint64_t(500000 / std::max(1, fps));
+  d.mismatches_in_a_row = 0;
   d.color_read = d.depth_read = 0;
   d.last_frame_ns = steady_ns();
   have_color_ = have_depth_ = false;
@@ -223,12 +227,11 @@ void OpenNiCamera::start() {
   if (thread_.joinable()) return;
   {
     std::lock_guard lock(g_openni_mutex);
-    if (g_openni_users == 0 && openni::OpenNI::initialize() != openni::STATUS_OK)
+    if (!g_openni_ready && openni::OpenNI::initialize() != openni::STATUS_OK)
       throw OpenNiError(options_.who + ": OpenNI2 cannot initialize (OpenNI2: " + extended_error() +
                         "); check that its drivers are installed (Debian: libopenni2-0, "
                         "OpenNI2/Drivers beside libOpenNI2.so)");
-    ++g_openni_users;
-    library_ = true;
+    g_openni_ready = true;
   }
   try {
     open_device();
@@ -247,11 +250,6 @@ void OpenNiCamera::stop() {
   if (thread_.joinable()) thread_.join();
   if (impl_->open) close_device();
   connected_ = false;
-  if (library_) {
-    std::lock_guard lock(g_openni_mutex);
-    if (--g_openni_users == 0) openni::OpenNI::shutdown();
-    library_ = false;
-  }
 }
 
 void OpenNiCamera::lose(const std::string& reason) {
@@ -384,12 +382,22 @@ void OpenNiCamera::run() {
     }
     if (d.has_color && d.has_depth) {
       if (!have_color_ || !have_depth_) continue;
-      const uint64_t gap = color_us_ > depth_us_ ? color_us_ - depth_us_ : depth_us_ - color_us_;
-      if (gap > d.half_period_us) {  // not of the same moment: the older one has no partner
+      // By the device's timestamps; when those never agree (streams whose clocks are offset by
+      // whole frames: then no frame would ever find its partner), by the time of arrival.
+      const bool by_arrival = d.mismatches_in_a_row >= 8;
+      const int64_t a = by_arrival ? color_rx_ / 1000 : int64_t(color_us_);
+      const int64_t b = by_arrival ? depth_rx_ / 1000 : int64_t(depth_us_);
+      if (uint64_t(std::llabs(a - b)) > d.half_period_us) {  // the older one has no partner
         ++unpaired_;
-        (color_us_ < depth_us_ ? have_color_ : have_depth_) = false;
+        (a < b ? have_color_ : have_depth_) = false;
+        if (++d.mismatches_in_a_row == 8)
+          log_(SACCADE_LOG_WARNING, options_.who + ": the color and depth timestamps of " +
+                                        (options_.uri.empty() ? "the device" : "'" + options_.uri + "'") +
+                                        " never agree (" + std::to_string(std::llabs(a - b) / 1000) +
+                                        " ms apart): pairing them by time of arrival");
         continue;
       }
+      if (!by_arrival) d.mismatches_in_a_row = 0;
     }
     push_pair();
   }

@@ -89,7 +89,6 @@ class OpenNiCamera {
   HostClock clock_;
   HostLog log_;
   std::unique_ptr<Impl> impl_;
-  bool library_ = false;  // OpenNI2 initialized by this object
 
   std::thread thread_;
   std::atomic<bool> stop_{false};
