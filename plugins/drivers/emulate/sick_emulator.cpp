@@ -8,7 +8,8 @@
 // sweep began (right after the previous slice was sent: the LMS sends a slice when its sweep
 // ends), so a host that steps the tilt and takes a slice swept after each arrival gets the
 // `sim` backend's scan. Scene time is the time since the emulator started (looping over the scene's
-// duration); slices stream at --slice-rate. Faults: the generic ones of serve.hpp on the scanner
+// duration), or fixed by --scene-time (a still scene, to compare with a sim scan); slices stream at
+// --slice-rate. Faults: the generic ones of serve.hpp on the scanner
 // port, and --corrupt-crc P (a telegram's CRC damaged), --error-reply P (a request answered with
 // NAK, a streamed telegram sent with status "error, implausible measured values").
 #include "emulators.hpp"
@@ -44,6 +45,7 @@ struct SickEmulatorOptions {
   int64_t seed = -1;
   std::string mount = "sick3d";
   bool no_noise = false;
+  double scene_time = -1;  // s; < 0: the time since start
   int points = 181;
   int slices = 0;  // 0: the PTU-46's resolution; else one whose counts hit every slice's tilt
   double slice_rate = 75;
@@ -205,8 +207,8 @@ void serve_tilt(Connection& connection, TiltAxis& axis) {
 // the slice is the simulator's own laser model at any tilt.
 class SliceRenderer {
  public:
-  SliceRenderer(sim::Scene scene, std::string mount, bool noise)
-      : scene_(std::move(scene)), mount_(std::move(mount)), noise_(noise) {
+  SliceRenderer(sim::Scene scene, std::string mount, bool noise, double scene_time)
+      : scene_(std::move(scene)), mount_(std::move(mount)), noise_(noise), scene_time_(scene_time) {
     (void)sim::mount_pose(scene_, mount_, 0.0);  // a missing mount fails before serving
   }
 
@@ -221,7 +223,10 @@ class SliceRenderer {
     scanner.max_range = 81.9;  // the LMS 2xx's 8 m / 80 m mode in cm
     scanner.noise = noise_;
     const double duration = scene_.duration > 0 ? scene_.duration : 1.0;
-    const double t = std::fmod(std::chrono::duration<double>(Clock::now() - epoch_).count(), duration);
+    const double t =
+        scene_time_ >= 0
+            ? scene_time_
+            : std::fmod(std::chrono::duration<double>(Clock::now() - epoch_).count(), duration);
     sim::scan_laser(scene_, mount_, t, scanner,
                     sim::stream_seed(scene_.seed, "sick3d.scan", index), scan_);
     // The LMS counts its readings from its right (−90°) to its left; the simulator's columns
@@ -238,6 +243,7 @@ class SliceRenderer {
   sim::Scene scene_;
   std::string mount_;
   bool noise_;
+  double scene_time_;
   sim::LaserScan scan_;
   Clock::time_point epoch_ = Clock::now();
 };
@@ -445,6 +451,10 @@ void add_sick_command(CLI::App& app) {
   command->add_option("--mount", o->mount, "The robot's mount the nodding scanner sits on")
       ->capture_default_str();
   command->add_flag("--no-noise", o->no_noise, "An ideal scanner (no range noise)");
+  command->add_option("--scene-time", o->scene_time,
+                      "Render every slice at this scene time, s (a still scene); default: the "
+                      "time since the emulator started, looping over the scene")
+      ->check(CLI::NonNegativeNumber);
   command->add_option("--points", o->points, "Readings per slice over 180° at power-on (the host's "
                                              "variant command changes it)")
       ->check(CLI::IsMember({181, 361, 721}))
@@ -471,7 +481,7 @@ void add_sick_command(CLI::App& app) {
       throw std::runtime_error("sick: scene '" + o->scene + "': " + e.what());
     }
     if (o->seed >= 0) scene.seed = uint64_t(o->seed);
-    SliceRenderer renderer(std::move(scene), o->mount, !o->no_noise);
+    SliceRenderer renderer(std::move(scene), o->mount, !o->no_noise, o->scene_time);
     const double resolution = o->slices ? resolution_for_slices(o->slices) : o->tilt_resolution;
     TiltAxis axis(resolution, device::ptu_counts_from_deg(o->tilt_min, resolution),
                   device::ptu_counts_from_deg(o->tilt_max, resolution),
