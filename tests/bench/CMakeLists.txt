@@ -135,3 +135,17 @@ if(benchmark_FOUND)
 else()
   message(STATUS "google-benchmark not found: no saccade_bench_gist")
 endif()
+
+# In the sanitizer build the benchmark smoke tests run without LeakSanitizer: its exit-time
+# tracer crashes now and then in the multi-threaded `saccade bench` processes ("Tracer caught
+# signal 11", an LSan failure before any leak is looked at), which fails the test for nothing
+# the benchmark checks. AddressSanitizer and UBSan stay on; the node and graph tests check leaks.
+if(SACCADE_SANITIZE)
+  get_property(_bench_tests DIRECTORY PROPERTY TESTS)
+  foreach(_test ${_bench_tests})
+    if(_test MATCHES "^bench\\.")
+      set_property(TEST ${_test} APPEND PROPERTY ENVIRONMENT
+                   "ASAN_OPTIONS=detect_leaks=0:abort_on_error=0")
+    endif()
+  endforeach()
+endif()
