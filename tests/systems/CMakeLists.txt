@@ -198,3 +198,19 @@ if(TARGET saccade AND TARGET saccade_drivers AND TARGET saccade_io AND TARGET sa
                    $<TARGET_FILE:saccade> ${CMAKE_CURRENT_BINARY_DIR}/biron_table1.md --quick)
   set_tests_properties(systems.biron_table1 PROPERTIES TIMEOUT 600 LABELS systems)
 endif()
+
+# The device backends in whole system configs (issue: real devices): configs/frintrop_bilas.yaml
+# with backend device against `saccade emulate sick` (the scene frozen), compared with the sim
+# run (range image within one grey level, most foci the same) and with itself under injected
+# faults (identical outputs, the faults counted, a dropped connection recovered); and
+# configs/biron_places.yaml against `saccade emulate ptu` (room labels as in the sim run, also
+# with faults, which the counters show). About 30 s.
+if(TARGET saccade AND TARGET saccade-emulate AND TARGET saccade_drivers AND TARGET saccade_laser
+   AND TARGET saccade_features AND TARGET saccade_classify AND TARGET saccade_control
+   AND TARGET saccade_io)
+  add_test(NAME systems.device_configs
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/device_configs_test.py
+                   $<TARGET_FILE:saccade> ${CMAKE_SOURCE_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/device_configs)
+  set_tests_properties(systems.device_configs PROPERTIES TIMEOUT 400 LABELS systems)
+endif()
