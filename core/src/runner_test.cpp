@@ -435,14 +435,18 @@ TEST_CASE("counters: read from another thread while process runs ([any-thread])"
     }
     done = true;
   });
-  // The reader sees the same two names every time and values that never go down.
-  uint64_t last_seen = 0, reads = 0;
+  // The reader sees the same two names every time and values that never go down. (Not that
+  // multiples <= seen: the two values are read one after the other while process runs.)
+  uint64_t last_seen = 0, last_multiples = 0, reads = 0;
   bool consistent = true;
   do {
     const auto now = tally.counters();
     consistent = consistent && now.size() == 2 && now[0].name == "seen" && now[1].name == "multiples" &&
-                 now[0].value >= last_seen && now[1].value <= now[0].value;
-    if (now.size() == 2) last_seen = now[0].value;
+                 now[0].value >= last_seen && now[1].value >= last_multiples;
+    if (now.size() == 2) {
+      last_seen = now[0].value;
+      last_multiples = now[1].value;
+    }
     ++reads;
   } while (!done);
   worker.join();
