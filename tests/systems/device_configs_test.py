@@ -4,8 +4,9 @@
 System 3 (configs/frintrop_bilas.yaml) with the SICK emulator, the scene frozen at time 0: the
 range image of the device scan equals the sim scan's (noise off) up to the LMS 2xx's centimetre
 steps (one grey level of the 8-bit image), most foci have the same regions, and a run with
-injected faults (garbage bytes, damaged CRCs, error statuses, a connection dropped after 2500
-telegrams, during the second scan (a scan takes about 1800), which the node then takes again) gives exactly the
+injected faults (garbage bytes, damaged CRCs, error statuses, a connection dropped after 4000
+telegrams, during the third scan (a scan takes about 1800 here; the margin is for a loaded
+machine, where a scan takes more), which the node then takes again) gives exactly the
 fault-free device run's outputs while the counters show the faults. System 4
 (configs/biron_places.yaml) with the PTU emulator: the first 40 frames get the sim run's room
 labels, also with faults injected, and the counters show the faults.
@@ -86,14 +87,14 @@ def bilas_device(out, faults):
     emulator = Emulator(sick_common + faults)
     counters = run(bilas, out, ["scanner.backend=device",
                                 f"scanner.address={emulator.address}",
-                                f"scanner.tilt_address={emulator.extra['tilt']}"], 2)
+                                f"scanner.tilt_address={emulator.extra['tilt']}"], 3)
     summary = emulator.stop()
     return counters, summary
 
 
 run(bilas, WORK / "bilas_sim", ["scanner.noise=false", "scanner.scan_time=0.05"], 1)
 clean, _ = bilas_device(WORK / "bilas_device", [])
-check(clean.get("scanner.scans", 0) >= 2, f"SICK device run: two scans ({clean})")
+check(clean.get("scanner.scans", 0) >= 3, f"SICK device run: three scans ({clean})")
 
 # The annotated range image: where neither run drew an overlay (grey pixels), the grey levels.
 sim_depth = cv2.imread(str(WORK / "bilas_sim/frintrop_bilas/depth_000.png"))
@@ -113,7 +114,7 @@ check(len(dev_foci) == len(sim_foci) and same >= len(sim_foci) // 2 + 1,
 
 faulty, summary = bilas_device(WORK / "bilas_faults",
                                ["--garbage", "0.02", "--corrupt-crc", "0.02", "--error-reply",
-                                "0.01", "--disconnect-after", "2500", "--down-ms", "300",
+                                "0.01", "--disconnect-after", "4000", "--down-ms", "300",
                                 "--seed", "3"])
 print("  emulator:", summary)
 print("  node:", faulty)
