@@ -166,8 +166,7 @@ class Bumblebee : public Node {
         .param(Param::Bool("left_is_first", false).doc(
             "device: the first byte of each 16-bit pixel is the left camera's (the Bumblebee2 "
             "in its default little-endian mode sends the right one first)."))
-        .param(Param::Float("latency", 0.0).range(0.0, 10.0).unit("s").doc(
-            "device: subtracted from the steady clock at reception."))
+        .param(latency_param())
         .param(Param::Float("device_timeout", 2.0).range(0.1, 600.0).unit("s").doc(
             "device: a camera without a frame this long is closed and reopened."));
     return d;
@@ -389,7 +388,7 @@ class Bumblebee : public Node {
     bayer_auto_ = bayer == "auto";
     bayer_ = bayer_auto_ ? device::BayerPattern::none : *device::parse_bayer(bayer);
     left_is_first_ = p.get_bool("left_is_first");
-    latency_ns_ = int64_t(std::llround(p.get_float("latency") * 1e9));
+    latency_ns_ = latency_ns(p);
     silence_ns_ = int64_t(std::llround(p.get_float("device_timeout") * 1e9));
     if (!calibration.empty()) {
       try {
@@ -405,26 +404,19 @@ class Bumblebee : public Node {
     stereo_device_->open();
     if (bayer_auto_)
       bayer_ = device_options_.raw16 ? stereo_device_->bayer_tile() : device::BayerPattern::none;
-    last_frame_ns_ = steady_now_ns();
-  }
-
-  // Timeouts and backoff run on the steady clock (the host clock stands still in replay mode).
-  static int64_t steady_now_ns() {
-    return std::chrono::duration_cast<std::chrono::nanoseconds>(
-               std::chrono::steady_clock::now().time_since_epoch())
-        .count();
+    last_frame_ns_ = device::steady_now_ns();
   }
 
   // `message` names the camera and what happened (logged once: the camera is then away).
   void lose_device(const std::string& message) {
     stereo_device_->close();
     warn(message + "; no frames until the camera is back, retrying");
-    next_attempt_ns_ = steady_now_ns() + std::chrono::nanoseconds(backoff_.next()).count();
+    next_attempt_ns_ = device::steady_now_ns() + std::chrono::nanoseconds(backoff_.next()).count();
   }
 
   saccade_status_t process_device(Context& ctx) {
     if (!stereo_device_->is_open()) {
-      const int64_t now = steady_now_ns();
+      const int64_t now = device::steady_now_ns();
       if (now < next_attempt_ns_) {
         // Wait here a little rather than being polled every 0.5 ms while the camera is away.
         std::this_thread::sleep_for(std::chrono::nanoseconds(std::min<int64_t>(next_attempt_ns_ - now, 50'000'000)));
@@ -433,7 +425,7 @@ class Bumblebee : public Node {
       try {
         open_device();
       } catch (const device::Dc1394Error&) {
-        next_attempt_ns_ = steady_now_ns() + std::chrono::nanoseconds(backoff_.next()).count();
+        next_attempt_ns_ = device::steady_now_ns() + std::chrono::nanoseconds(backoff_.next()).count();
         return SACCADE_TRY_AGAIN;
       }
       ++device_reconnects_;
@@ -447,7 +439,7 @@ class Bumblebee : public Node {
       lose_device(e.what());
       return SACCADE_TRY_AGAIN;
     }
-    const int64_t received = steady_now_ns();  // the host clock of live runs, also when replaying
+    const int64_t received = device::steady_now_ns();  // the host clock of live runs, also when replaying
     const int64_t steady = received;
     if (!frame) {
       if (steady - last_frame_ns_ > silence_ns_)

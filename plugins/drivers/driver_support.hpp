@@ -6,6 +6,7 @@
 
 #include "../io/io_support.hpp"
 
+#include "device/steady_clock.hpp"
 #include "saccade/sim/truth.hpp"
 
 #include <saccade/opencv.hpp>
@@ -50,6 +51,17 @@ inline Backend read_backend(const Params& p, const std::string& node, bool devic
     return Backend::device;
   }
   return b == "file" ? Backend::file : Backend::sim;
+}
+
+// The `latency` param of every device backend: the time from capture to reception, subtracted
+// from the reception time (device::steady_now_ns) for a packet's timestamp.
+inline Param latency_param() {
+  return Param::Float("latency", 0.0).range(0.0, 10.0).unit("s").doc(
+      "device: time from capture to reception, subtracted from the steady clock at reception "
+      "for the timestamp.");
+}
+inline int64_t latency_ns(const Params& p) {
+  return int64_t(std::llround(p.get_float("latency") * 1e9));
 }
 
 // Params of every sim backend.

@@ -92,11 +92,6 @@ struct PtuSample {
   double pan_deg = 0, tilt_deg = 0, pan_rate = 0, tilt_rate = 0;  // deg, deg/s
 };
 
-int64_t pantilt_steady_now_ns() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(
-             std::chrono::steady_clock::now().time_since_epoch())
-      .count();
-}
 
 // The PTU and the camera of the device backend, each served by its own thread, reconnecting
 // with bounded exponential backoff. [process] for take_frame/set_targets/notes, [any-thread]
@@ -306,7 +301,7 @@ class PtuCameraDevice {
   void poll() {
     const auto [pan, tilt] = ptu_.position_counts();
     PtuSample s;
-    s.t_ns = pantilt_steady_now_ns();
+    s.t_ns = device::steady_now_ns();
     s.pan = pan;
     s.tilt = tilt;
     s.target_pan = sent_pan_;
@@ -429,7 +424,7 @@ class PtuCameraDevice {
              "reopening");
         continue;
       }
-      const int64_t t = pantilt_steady_now_ns() - latency_ns;
+      const int64_t t = device::steady_now_ns() - latency_ns;
       if (frame.type() != CV_8UC3) {
         cv::Mat bgr;
         if (frame.channels() == 1) cv::cvtColor(frame, bgr, cv::COLOR_GRAY2BGR);
@@ -522,8 +517,7 @@ class PanTilt : public Node {
         .param(Param::String("camera", "").doc(
             "device: the camera, /dev/videoN (V4L2), an index, or a URL/pipeline VideoCapture "
             "opens (an IP camera's http://.../stream.mjpg)."))
-        .param(Param::Float("latency", 0.0).range(0, 10).unit("s").doc(
-            "device: time from exposure to reception, subtracted from the reception time."))
+        .param(latency_param())
         .param(Param::Float("timeout", 0.5).range(0.01, 30).unit("s").doc(
             "device: how long to wait for the PTU's reply to a command."));
     return d;

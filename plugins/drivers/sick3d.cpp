@@ -199,8 +199,7 @@ class Sick3d : public Node {
             "device: the tilt axis (pan-tilt unit protocol): tcp://HOST:PORT or a serial port."))
         .param(Param::Float("tilt_speed", 60.0).range(1, 1000).unit("deg/s")
                    .doc("device: speed of the tilt axis between slices."))
-        .param(Param::Float("latency", 0.0).range(0, 1).unit("s")
-                   .doc("device: subtracted from the reception time for the timestamp."))
+        .param(latency_param())
         .param(Param::Float("reconnect_max", 5.0).range(0.1, 60).unit("s")
                    .doc("device: longest wait between reconnection attempts."));
     return d;
@@ -417,7 +416,7 @@ class Sick3d : public Node {
       throw std::invalid_argument(std::string(kSick3d) + ": " + e.what());
     }
     tilt_speed_ = p.get_float("tilt_speed");
-    latency_ns_ = int64_t(std::llround(p.get_float("latency") * 1e9));
+    latency_ns_ = latency_ns(p);
     reconnect_max_ = std::chrono::milliseconds(int64_t(p.get_float("reconnect_max") * 1000));
   }
 
@@ -602,9 +601,7 @@ class Sick3d : public Node {
           (void)next_slice();
           const auto slice = next_slice();
           if (r == 0)
-            scan.timestamp_ns =
-                std::chrono::duration_cast<std::chrono::nanoseconds>(slice.received.time_since_epoch())
-                    .count() - latency_ns_;
+            scan.timestamp_ns = device::steady_ns(slice.received) - latency_ns_;
           started = true;
           const double tilt = ptu_->tilt_deg(target) * kDeg;
           const double ct = std::cos(tilt), st = std::sin(tilt);

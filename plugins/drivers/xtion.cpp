@@ -398,7 +398,7 @@ class Xtion : public Node {
     rgbd_options_.sync = p.get_bool("sync");
     rgbd_options_.loop = loop_;
     rgbd_options_.playback_speed = p.get_float("playback_speed");
-    rgbd_options_.latency_ns = int64_t(std::llround(p.get_float("latency") * 1e9));
+    rgbd_options_.latency_ns = latency_ns(p);
     rgbd_options_.silence_s = p.get_float("device_timeout");
     rgbd_options_.who = who;
     audio_options_.device = p.get_string("audio_device");
@@ -411,11 +411,7 @@ class Xtion : public Node {
   void start_device() {
     if (camera_device_) return;
     // Stamped with the steady clock (the host clock of live runs) also when replaying.
-    auto clock = [] {
-      return std::chrono::duration_cast<std::chrono::nanoseconds>(
-                 std::chrono::steady_clock::now().time_since_epoch())
-          .count();
-    };
+    auto clock = [] { return device::steady_now_ns(); };
     auto log = [this](int32_t level, const std::string& m) { this->log(level, m); };
     // The microphones first: a wrong ALSA name shows whether or not the camera is there.
     try {

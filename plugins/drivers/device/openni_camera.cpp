@@ -5,6 +5,7 @@
 #include "openni_camera.hpp"
 
 #include "byte_link.hpp"  // Backoff
+#include "steady_clock.hpp"
 
 #include <saccade/saccade.h>
 
@@ -71,11 +72,6 @@ std::string mode_text(const openni::VideoMode& m) {
          format_name(m.getPixelFormat()) + " at " + std::to_string(m.getFps()) + " fps";
 }
 
-int64_t steady_ns() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(
-             std::chrono::steady_clock::now().time_since_epoch())
-      .count();
-}
 
 }  // namespace
 
@@ -204,7 +200,7 @@ void OpenNiCamera::open_device() {
   d.half_period_us = uint64_t(500000 / std::max(1, fps));
   d.mismatches_in_a_row = 0;
   d.color_read = d.depth_read = 0;
-  d.last_frame_ns = steady_ns();
+  d.last_frame_ns = steady_now_ns();
   have_color_ = have_depth_ = false;
   d.open = true;
 }
@@ -291,7 +287,7 @@ void OpenNiCamera::run() {
   int bad_in_a_row = 0;
   while (!stop_) {
     if (!d.open) {
-      const int64_t now = steady_ns();
+      const int64_t now = steady_now_ns();
       if (now < next_attempt) {
         std::this_thread::sleep_for(
             std::chrono::nanoseconds(std::min<int64_t>(next_attempt - now, kWaitMs * 1000000LL)));
@@ -306,7 +302,7 @@ void OpenNiCamera::run() {
         log_(SACCADE_LOG_INFO, options_.who + ": OpenNI2 device '" +
                                      std::string(d.device.getDeviceInfo().getUri()) + "' is back");
       } catch (const OpenNiError&) {
-        next_attempt = steady_ns() + std::chrono::nanoseconds(backoff.next()).count();
+        next_attempt = steady_now_ns() + std::chrono::nanoseconds(backoff.next()).count();
       }
       continue;
     }
@@ -317,7 +313,7 @@ void OpenNiCamera::run() {
     if (d.has_depth) streams[n] = &d.depth, is_color[n++] = false;
     int ready = -1;
     const openni::Status rc = openni::OpenNI::waitForAnyStream(streams, n, &ready, kWaitMs);
-    const int64_t now = steady_ns();
+    const int64_t now = steady_now_ns();
     if (rc == openni::STATUS_TIME_OUT || (rc == openni::STATUS_OK && ready < 0)) {
       const bool all_read = (!d.has_color || (d.color_frames_in_file > 0 && d.color_read >= d.color_frames_in_file)) &&
                             (!d.has_depth || (d.depth_frames_in_file > 0 && d.depth_read >= d.depth_frames_in_file));
