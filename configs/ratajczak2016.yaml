@@ -82,7 +82,12 @@ nodes:
     # Living room, 2.5-5.5 s (walking), pixel area of the boxes against the truth body boxes:
     # recall 0.17 -> 0.29, precision 0.79 -> 0.76. The price: with no motion and no sound the
     # top box lies on the table's corner rather than on the seated person's head.
-    params: { size: 64, mean_size: 3, blur_size: 7, blur_sigma: 8 }
+    # open: the map is |IDFT| (`magnitude: amplitude`), as §III.D.1 describes it: no squaring,
+    # which Hou & Zhang (and OpenCV contrib) add. It is what the paper's own first row of
+    # Table II points to: saliency alone, no decision, P 22 / R 29 % there; on our evaluation
+    # set 26 / 26 with the amplitude, 29 / 9 with the square (areas at >= 50 % of a squared
+    # map are a third the size). Full model, decision yes: P 0.48 -> 0.47, F 0.24 -> 0.34.
+    params: { size: 64, mean_size: 3, blur_size: 7, blur_sigma: 8, magnitude: amplitude }
   depth_bias:
     plugin: saccade.saliency.depth_bias
     inputs: { depth: depth_reference.reference }
@@ -106,7 +111,9 @@ nodes:
     # flat_epsilon gray levels counts as "no motion" and gives a zero bias (skipped by the
     # fusion). 0.25: in the living room still frames (0-2 s, 6-9 s) stay below it, while 0.5
     # dropped the bias on 22 of 89 walking frames with fine motion detected (2.5-5.5 s).
-    params: { size: 64, mean_size: 3, blur_size: 7, blur_sigma: 8, flat_epsilon: 0.25 }
+    # magnitude: as `saliency`, the same process.
+    params: { size: 64, mean_size: 3, blur_size: 7, blur_sigma: 8, flat_epsilon: 0.25,
+              magnitude: amplitude }
   coarse_motion:
     plugin: saccade.motion.coarse_blobs
     inputs:

@@ -30,7 +30,8 @@ nodes:
   saliency:
     plugin: saccade.saliency.spectral_residual
     inputs: { image: gray_reference.reference }
-    params: { size: 64, mean_size: 3, blur_size: 7, blur_sigma: 8 }      # open: see ratajczak2016.yaml
+    params: { size: 64, mean_size: 3, blur_size: 7, blur_sigma: 8,       # open: see ratajczak2016.yaml
+              magnitude: amplitude }
   fine_motion:
     plugin: saccade.motion.mean_abs_diff
     inputs: { image: gray_reference.reference }
@@ -38,7 +39,8 @@ nodes:
   fine_motion_bias:
     plugin: saccade.saliency.spectral_residual
     inputs: { image: fine_motion.motion }
-    params: { size: 64, mean_size: 3, blur_size: 7, blur_sigma: 8, flat_epsilon: 0.25 }  # open: idem
+    params: { size: 64, mean_size: 3, blur_size: 7, blur_sigma: 8, flat_epsilon: 0.25,  # open: idem
+              magnitude: amplitude }
   fused:
     plugin: saccade.fusion.weighted_sum
     inputs:

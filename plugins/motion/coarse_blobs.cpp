@@ -28,6 +28,11 @@
 //   sigma_at_1m    float px·m > 0: the band's σ = sigma_at_1m / depth (default 6.5: a 0.45 m
 //                  wide person spans about 4σ at any distance on a 64-px map of a 58° wide view)
 //   sigma_min      float px > 0 (default 1), sigma_max float px (default 16): σ is clamped
+//   shape          enum band|blob (default band). band: the vertical Gaussian read as the sound
+//                  bias's, a column over the whole height; blob: the centroid convolved with a
+//                  2D Gaussian, σ across as for the band and σ_y = sigma_y_at_1m / depth.
+//   sigma_y_at_1m  float px·m > 0 (default 32: a 1.7 m person spans about 4σ_y on a 64-px map
+//                  of a 45° high view); only with shape blob, clamped below by sigma_min
 //   interpolation  enum area|linear (default area). area: each cell the mean of the pixels
 //                  under it, depth holes left out; linear: gray bilinear and depth nearest
 //                  (fast; never blends a reading with a hole). An input already at size ×
@@ -42,7 +47,8 @@
 // The output is all zero when: the first frame (after reset or a change of size or format of
 // either input), the gate is connected and its element 0 is below 0.5 (or NaN, or the vector is
 // empty), nothing changed, or no blob is large enough. The previous frames are updated in every
-// case, so an opened gate compares consecutive frames.
+// case, so an opened gate compares consecutive frames. Blobs of shape blob add up too, and the
+// sum is divided by its maximum.
 //
 //   coarse_motion:
 //     plugin: saccade.motion.coarse_blobs
@@ -141,7 +147,14 @@ class CoarseBlobs : public Node {
                    .doc("Largest band sigma."))
         .param(Param::Enum("interpolation", {"area", "linear"}, "area")
                    .doc("Subsampling: area means (depth holes left out) or linear gray with "
-                        "nearest depth (fast)."));
+                        "nearest depth (fast)."))
+        .param(Param::Enum("shape", {"band", "blob"}, "band")
+                   .doc("band: a Gaussian profile across x over the whole height; blob: a 2D "
+                        "Gaussian at the centroid, taller than wide (sigma_y_at_1m)."))
+        .param(Param::Float("sigma_y_at_1m", 32.0)
+                   .range(1e-3, 1e4)
+                   .unit("px*m")
+                   .doc("shape blob: vertical sigma = sigma_y_at_1m / depth of the centroid."));
   }
 
   explicit CoarseBlobs(const Params& p)
@@ -154,7 +167,9 @@ class CoarseBlobs : public Node {
         sigma_at_1m_(static_cast<float>(p.get_float("sigma_at_1m"))),
         sigma_min_(static_cast<float>(p.get_float("sigma_min"))),
         sigma_max_(static_cast<float>(p.get_float("sigma_max"))),
-        area_(p.get_enum_label("interpolation") == "area") {
+        area_(p.get_enum_label("interpolation") == "area"),
+        blob_(p.get_enum_label("shape") == "blob"),
+        sigma_y_at_1m_(static_cast<float>(p.get_float("sigma_y_at_1m"))) {
     if (kernel_ % 2 == 0)
       throw std::invalid_argument("param 'kernel' = " + std::to_string(kernel_) +
                                   " must be odd (1, 3, 5, ... 63)");
@@ -308,6 +323,7 @@ class CoarseBlobs : public Node {
     const int labels =
         cv::connectedComponentsWithStats(binary_, labels_, stats_, centroids_, 8, CV_32S);
     std::fill(profile_.begin(), profile_.end(), 0.0f);
+    if (blob_) dst.setTo(0);
     int kept = 0;
     for (int k = 1; k < labels; ++k) {
       if (stats_.at<int>(k, cv::CC_STAT_AREA) < min_area_) continue;
@@ -316,12 +332,32 @@ class CoarseBlobs : public Node {
       const float metres = centroid_depth(k, int(std::lround(cx)), int(std::lround(cy)));
       const float sigma = std::clamp(sigma_at_1m_ / metres, sigma_min_, sigma_max_);
       const float inv = 1.0f / (2.0f * sigma * sigma);
+      if (blob_) {
+        const float sy = std::max(sigma_y_at_1m_ / metres, sigma_min_);
+        const float inv_y = 1.0f / (2.0f * sy * sy);
+        for (int y = 0; y < size_; ++y) {
+          const float v = float(y - cy);
+          const float gy = std::exp(-v * v * inv_y);
+          float* d = dst.ptr<float>(y);
+          for (int x = 0; x < size_; ++x) {
+            const float u = float(x - cx);
+            d[x] += gy * std::exp(-u * u * inv);
+          }
+        }
+        continue;
+      }
       for (int x = 0; x < size_; ++x) {
         const float u = float(x - cx);
         profile_[size_t(x)] += std::exp(-u * u * inv);
       }
     }
     if (kept == 0) return 0;
+    if (blob_) {
+      double lo = 0, hi = 0;
+      cv::minMaxLoc(dst, &lo, &hi);
+      if (hi > 0) dst *= float(1.0 / hi);
+      return kept;
+    }
     const float top = *std::max_element(profile_.begin(), profile_.end());
     for (float& v : profile_) v /= top;
     for (int y = 0; y < size_; ++y)
@@ -351,6 +387,8 @@ class CoarseBlobs : public Node {
   int min_area_;
   float sigma_at_1m_, sigma_min_, sigma_max_;
   bool area_;
+  bool blob_;
+  float sigma_y_at_1m_;
   bool have_previous_ = false;
   Shape previous_shape_;
   area_mean::Downsampler gray_down_, depth_down_;

@@ -88,6 +88,33 @@ TEST_CASE("coarse_blobs: a moving block gives a band at its centroid, sigma from
   CHECK(cv::countNonZero(mat_of(f.run(gray64(), depth64(2.0f))[0])) == 0);
 }
 
+TEST_CASE("coarse_blobs: shape blob gives a 2D Gaussian at the centroid, taller than wide") {
+  Harness h;
+  auto params = kNoMean;
+  params["shape"] = "blob";
+  params["sigma_y_at_1m"] = "20";
+  auto node = h.make(kId, params);
+  Frames f{h, *node};
+  // The block of the band case: centroid (23.5, 13.5), depth 2 m -> sigma x 3.25, sigma y 10.
+  cv::Mat lit = gray64();
+  lit(cv::Rect(20, 10, 8, 8)).setTo(255);
+  f.run(gray64(), depth64(2.0f));
+  const cv::Mat map = mat_of(f.run(lit, depth64(2.0f))[0]);
+  REQUIRE(map.size() == cv::Size(64, 64));
+  auto g = [](double x, double y) {
+    const double u = x - 23.5, v = y - 13.5;
+    return std::exp(-u * u / (2 * 3.25 * 3.25) - v * v / (2 * 10.0 * 10.0));
+  };
+  const double top = g(23, 13);  // the largest value on the pixel grid (a corner of the centre)
+  for (int y = 0; y < 64; y += 3)
+    for (int x = 0; x < 64; x += 2) {
+      CAPTURE(x);
+      CAPTURE(y);
+      CHECK(map.at<float>(y, x) == doctest::Approx(g(x, y) / top).epsilon(1e-4));
+    }
+  CHECK(map.at<float>(60, 23) < 1e-3f);  // unlike a band, it fades toward the bottom
+}
+
 TEST_CASE("coarse_blobs: blobs below min_area are dropped") {
   Harness h;
   auto node = h.make(kId, kNoMean);

@@ -1,8 +1,8 @@
 // saccade.saliency.spectral_residual — static visual saliency by the spectral residual of Hou &
 // Zhang (CVPR 2007), as used by Ratajczak et al. 2016 §III.D.1: the image is resized to
 // size × size gray, its log amplitude spectrum minus a mean_size × mean_size box mean of it is
-// the "residual"; the inverse DFT with the original phase, squared and Gaussian-filtered, is
-// the saliency map.
+// the "residual"; the inverse DFT with the original phase, squared (Hou & Zhang) or not (the
+// literal text of Ratajczak et al., `magnitude`) and Gaussian-filtered, is the saliency map.
 //
 // Ports: in `image` (GRAY8, GRAY16, GRAY32F, RGB8, BGR8) → out `saliency` (GRAY32F,
 //        size × size, in [0, 1]).
@@ -22,6 +22,9 @@
 //                  StaticSaliencySpectralResidual does; area averages every input pixel.
 //   normalize      enum minmax|max (default minmax): minmax maps [min, max] to [0, 1] (Hou &
 //                  Zhang's reference code); max divides by the maximum.
+//   magnitude      enum power|amplitude (default power): the map is |IDFT|² (Hou & Zhang, as
+//                  OpenCV contrib) or |IDFT| (Ratajczak et al. §III.D.1 describe no squaring).
+//                  amplitude is flatter: its areas above half the maximum are larger.
 // Details: color is resized first and then converted to gray (BT.601; both steps are linear, so
 // the order changes only rounding and saves converting the full frame). The box mean uses
 // replicated borders, as Hou & Zhang's code; the Gaussian reflects (OpenCV's default).
@@ -91,7 +94,10 @@ class SpectralResidual : public Node {
         .param(Param::Enum("interpolation", {"linear", "area"}, "linear")
                    .doc("Resizing filter: linear (fast, as OpenCV contrib) or area (averaging)."))
         .param(Param::Enum("normalize", {"minmax", "max"}, "minmax")
-                   .doc("minmax: [min, max] -> [0, 1]; max: divide by the maximum."));
+                   .doc("minmax: [min, max] -> [0, 1]; max: divide by the maximum."))
+        .param(Param::Enum("magnitude", {"power", "amplitude"}, "power")
+                   .doc("power: the squared magnitude of the inverse DFT (Hou & Zhang); "
+                        "amplitude: its magnitude."));
   }
 
   explicit SpectralResidual(const Params& p)
@@ -101,7 +107,8 @@ class SpectralResidual : public Node {
         flat_epsilon_(p.get_float("flat_epsilon")),
         interpolation_(p.get_enum_label("interpolation") == "area" ? cv::INTER_AREA
                                                                    : cv::INTER_LINEAR),
-        minmax_(p.get_enum_label("normalize") == "minmax") {
+        minmax_(p.get_enum_label("normalize") == "minmax"),
+        amplitude_(p.get_enum_label("magnitude") == "amplitude") {
     if (mean_size_ % 2 == 0)
       throw std::invalid_argument("param 'mean_size' = " + std::to_string(mean_size_) +
                                   " must be odd (1, 3, 5, ... 15)");
@@ -198,6 +205,8 @@ class SpectralResidual : public Node {
       const cv::Vec2f* b = back_.ptr<cv::Vec2f>(y);
       float* p = power_.ptr<float>(y);
       for (int x = 0; x < n; ++x) p[x] = b[x][0] * b[x][0] + b[x][1] * b[x][1];
+      if (amplitude_)
+        for (int x = 0; x < n; ++x) p[x] = std::sqrt(p[x]);
     }
     if (blur_size_ > 1)
       cv::sepFilter2D(power_, blurred_, CV_32F, kernel_, kernel_, cv::Point(-1, -1), 0,
@@ -225,7 +234,7 @@ class SpectralResidual : public Node {
   int size_, mean_size_, blur_size_;
   double flat_epsilon_;
   int interpolation_;
-  bool minmax_;
+  bool minmax_, amplitude_;
   cv::Mat kernel_;
   // Reused between calls.
   cv::Mat small_, small8_, gray_, spectrum_, power_, log_power_, gain_, back_, blurred_;

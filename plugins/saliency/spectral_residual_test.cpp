@@ -25,7 +25,8 @@ const std::string kScene = std::string(SACCADE_SOURCE_DIR) + "/configs/data/scen
 const char* kVideo = "/usr/share/doc/opencv-doc/examples/data/vtest.avi";
 
 // The numpy reference's map for a square float image.
-cv::Mat numpy_reference(const cv::Mat& gray, int mean_size = 3, int blur_size = 7) {
+cv::Mat numpy_reference(const cv::Mat& gray, int mean_size = 3, int blur_size = 7,
+                        const std::string& magnitude = "power") {
   REQUIRE(gray.type() == CV_32FC1);
   REQUIRE(gray.isContinuous());
   const auto dir = std::filesystem::temp_directory_path() /
@@ -39,7 +40,8 @@ cv::Mat numpy_reference(const cv::Mat& gray, int mean_size = 3, int blur_size = 
   const std::string cmd = std::string("/usr/bin/python3 ") + SACCADE_SALIENCY_SOURCE_DIR +
                           "/spectral_residual_reference.py " + in.string() + " " +
                           std::to_string(gray.rows) + " " + out.string() + " " +
-                          std::to_string(mean_size) + " " + std::to_string(blur_size);
+                          std::to_string(mean_size) + " " + std::to_string(blur_size) + " " +
+                          magnitude;
   REQUIRE_MESSAGE(std::system(cmd.c_str()) == 0, "failed: " << cmd);
   cv::Mat ref(gray.size(), CV_32FC1);
   std::ifstream f(out, std::ios::binary);
@@ -76,16 +78,20 @@ TEST_CASE("spectral_residual: equals the numpy reference on a 64x64 input") {
     const char* name;
     cv::Mat gray;
     int mean_size, blur_size;
-  } cases[] = {{"scene", scene_gray64(), 3, 7},
-               {"smooth noise", smooth_noise, 3, 7},
-               {"scene, mean 5, blur 5", scene_gray64(), 5, 5}};
+    const char* magnitude;
+  } cases[] = {{"scene", scene_gray64(), 3, 7, "power"},
+               {"smooth noise", smooth_noise, 3, 7, "power"},
+               {"scene, mean 5, blur 5", scene_gray64(), 5, 5, "power"},
+               {"scene, amplitude", scene_gray64(), 3, 7, "amplitude"},
+               {"smooth noise, amplitude", smooth_noise, 3, 7, "amplitude"}};
   for (const auto& c : cases) {
     const std::string name = c.name;
     CAPTURE(name);
     auto node = h.make(kSpectralResidualId, {{"mean_size", std::to_string(c.mean_size)},
-                             {"blur_size", std::to_string(c.blur_size)}});
+                                             {"blur_size", std::to_string(c.blur_size)},
+                                             {"magnitude", c.magnitude}});
     const cv::Mat map = mat_of(h.run(*node, h.image(c.gray, SACCADE_PIXEL_GRAY32F, 16))[0]);
-    const cv::Mat ref = numpy_reference(c.gray, c.mean_size, c.blur_size);
+    const cv::Mat ref = numpy_reference(c.gray, c.mean_size, c.blur_size, c.magnitude);
     const double r = correlation(map, ref), err = max_abs_difference(map, ref);
     MESSAGE(std::string(c.name) << ": correlation with numpy " << r << ", max abs error " << err);
     CHECK(r > 0.99);

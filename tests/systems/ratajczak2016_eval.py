@@ -269,6 +269,7 @@ def pct(x):
 
 
 def main():
+    global SCENE_DIR
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("saccade", help="the saccade CLI (build/bin/saccade)")
     parser.add_argument("table", help="markdown file to write the table to")
@@ -279,10 +280,17 @@ def main():
                         help="an override applied to the system config before every row's own "
                         "(repeatable), to evaluate a variant of the config")
     parser.add_argument("--scenes", help="comma-separated subset of the scenes (default: all)")
+    parser.add_argument("--scene-dir", help="read the scenes (same file names) from this folder "
+                        f"instead of {SCENE_DIR.relative_to(ROOT)}, to evaluate a variant of the set")
     parser.add_argument("--work", help="keep the runs' files in this folder "
                         "(default: a temporary folder, removed at the end)")
     args = parser.parse_args()
 
+    if args.scene_dir:
+        SCENE_DIR = pathlib.Path(args.scene_dir).resolve()
+        missing = [s for s, _ in SCENES if not (SCENE_DIR / f"{s}.yaml").is_file()]
+        if missing:
+            fail(f"--scene-dir {SCENE_DIR}: no {', '.join(m + '.yaml' for m in missing)} there")
     saccade = pathlib.Path(args.saccade).resolve()
     if not os.access(saccade, os.X_OK):
         fail(f"'{args.saccade}' is not an executable saccade CLI")
