@@ -4,7 +4,9 @@
 // time per call of each and their ratio, and the Pearson correlation of the two maps per frame
 // (OpenCV's map, which it returns at the input's size, area-resized back to 64x64). Two inputs:
 // the full 640x480 gray frame (each resizes it itself), and the frame already resized to 64x64
-// (the transform alone). A benchmark, not a test: it never fails because the machine is slow.
+// (the transform alone); and the full frame with `magnitude: amplitude`, as configs/
+// ratajczak2016.yaml runs the node (not squared, so its correlation with OpenCV's squared map
+// is lower by design). A benchmark, not a test: it never fails because the machine is slow.
 #include <saccade/host/library.hpp>
 #include <saccade/host/params.hpp>
 #include <saccade/host/runtime.hpp>
@@ -84,14 +86,20 @@ struct Timing {
   }
 };
 
-// The node through the host API: one instance with its default (the paper's) params.
+// The node through the host API: one instance with its default (the paper's) params, or with
+// `magnitude` set.
 class Node {
  public:
-  explicit Node(const std::string& plugin) : packets_(std::make_shared<host::PacketFactory>()) {
+  explicit Node(const std::string& plugin, const std::string& magnitude = "")
+      : packets_(std::make_shared<host::PacketFactory>()) {
     registry_.add_library(plugin);
     auto info = registry_.find(kNodeId);
     if (!info) throw std::runtime_error(plugin + ": no node '" + kNodeId + "'");
     host::ParamValues params(*info->descriptor);
+    if (!magnitude.empty()) {
+      const std::string error = params.set("magnitude", magnitude);
+      if (!error.empty()) throw std::runtime_error(plugin + ": " + error);
+    }
     host::InstanceOptions options;
     options.name = "saliency";
     instance_ = std::make_unique<host::NodeInstance>(info, params.c_values(), packets_, options);
@@ -252,6 +260,8 @@ int main(int argc, char** argv) {
 
     const Comparison at_full = compare(node, full_packets, full, o.repetitions);
     const Comparison at_small = compare(node, small_packets, small, o.repetitions);
+    Node amplitude(o.plugin, "amplitude");
+    const Comparison at_full_amplitude = compare(amplitude, full_packets, full, o.repetitions);
 
     std::printf("spectral residual benchmark: %s vs cv::saliency::StaticSaliencySpectralResidual\n",
                 kNodeId);
@@ -265,6 +275,8 @@ int main(int argc, char** argv) {
                                   std::to_string(full[0].rows) + " gray (each resizes)";
     print_row(full_what.c_str(), at_full);
     print_row("64x64 gray (transform only)", at_small);
+    print_row((full_what.substr(0, full_what.find(' ')) + ", magnitude: amplitude").c_str(),
+              at_full_amplitude);
     std::printf("\n");
     const double s = median(at_full.saccade.cpu), c = median(at_full.opencv.cpu);
     std::printf("spectral residual time: saccade %.1f us, opencv %.1f us per call (median CPU "
