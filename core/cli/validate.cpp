@@ -1,4 +1,5 @@
-// The `saccade validate ID|LIB.so[:ID] [--json|--junit] [--timeout SEC] [--check PATTERN]` verb:
+// The `saccade validate ID|LIB.so[:ID] [--json|--junit] [--timeout SEC] [--check PATTERN]
+// [--param NAME=VALUE ...]` verb:
 // runs the conformance checks (sdk/conformance) on a plugin library, each check in its own child
 // process, and prints the results as text, JSON or JUnit XML. Exits 1 if any check failed,
 // crashed or timed out. The checks are described in docs/conformance.md.
@@ -24,6 +25,7 @@ struct ValidateOptions {
   bool list = false;
   double timeout_s = 10;
   std::string pattern;
+  std::vector<std::string> params;  // NAME=VALUE
 };
 
 void run_validate(const ValidateOptions& o) {
@@ -40,6 +42,12 @@ void run_validate(const ValidateOptions& o) {
   conf::Options options;
   options.timeout_s = o.timeout_s;
   options.pattern = o.pattern;
+  for (const auto& text : o.params) {
+    const auto eq = text.find('=');
+    if (eq == std::string::npos || eq == 0)
+      throw Error("validate: --param '" + text + "': expected NAME=VALUE (e.g. --param rules=engine.fll)");
+    options.params.emplace_back(text.substr(0, eq), text.substr(eq + 1));
+  }
   fs::path library;
   if (looks_like_library(o.target)) {
     // The library is never loaded here: only the check processes touch plugin code.
@@ -51,11 +59,19 @@ void run_validate(const ValidateOptions& o) {
     }
     if (!fs::exists(file)) throw Error("validate: " + file + ": no such file");
     library = file;
+    if (!options.params.empty() && options.node.empty())
+      throw Error("validate: --param sets the params of one node: give LIB.so:ID or the node id");
   } else {
     auto resolved = resolve_nodes(o.target);
     if (resolved.nodes.empty()) throw Error("validate: unknown plugin '" + o.target + "'");
     library = resolved.nodes.front()->library->path();
     options.node = o.target;
+    // The descriptor is already loaded here: refuse a bad value before any check runs.
+    host::ParamValues values(*resolved.nodes.front()->descriptor);
+    for (const auto& [name, text] : options.params)
+      if (auto error = values.set(name, text); !error.empty())
+        throw Error("validate: --param " + name + "=" + text + ": " + error + " (saccade inspect " +
+                    o.target + " lists the params)");
   }
   bool matched = false;
   for (const auto& c : conf::checks()) matched |= conf::matches(o.pattern, c.name);
@@ -84,6 +100,9 @@ void add_validate_verb(CLI::App& app) {
       ->capture_default_str();
   verb->add_option("--check", o->pattern,
                    "Run only the checks matching this glob (e.g. 'dataflow.*'); a plain word is a prefix");
+  verb->add_option("--param", o->params,
+                   "NAME=VALUE: a param of the node for every instance the checks create (repeatable; "
+                   "for nodes that need e.g. a model or a rule base)");
   verb->add_flag("--list-checks", o->list, "List the checks and exit");
   verb->callback([o] { run_validate(*o); });
 }

@@ -53,3 +53,12 @@ foreach(t ${_validated})
 endforeach()
 
 saccade_unity_build(saccade_conformance_tests)
+
+# A node that cannot be created with its defaults, checked with the values it needs (--param).
+if(TARGET saccade_fuzzy)
+  add_test(NAME validate.saccade_fuzzy.engine_with_rules
+           COMMAND saccade validate saccade.fuzzy.engine
+                   --param rules=${CMAKE_SOURCE_DIR}/configs/rules/interest.fll)
+  set_tests_properties(validate.saccade_fuzzy.engine_with_rules PROPERTIES
+                       FAIL_REGULAR_EXPRESSION "create with the default")
+endif()

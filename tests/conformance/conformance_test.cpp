@@ -323,6 +323,50 @@ TEST_CASE("reporters: summary line, JSON fields, JUnit counts and escaping") {
   CHECK_FALSE(conf::has_failures(r));
 }
 
+TEST_CASE("param values: a node that needs them is checked with them, and a bad one is named") {
+  conf::Options o;
+  o.node = "org.saccade_tests.good_needs_param";
+  // The defaults: create refuses them, so every check that needs an instance is skipped.
+  const auto without = conf::run(plugin("conformance_good_needs_param"), o);
+  const auto& skipped = result(without, "lifecycle.create_destroy");
+  CHECK_OUTCOME(skipped, conf::Outcome::skipped);
+  CHECK(contains(skipped.message, "at least 1.5"));
+  CHECK(contains(skipped.message, "--param NAME=VALUE"));
+  CHECK_FALSE(conf::has_failures(without));
+
+  o.params = {{"gain", "1.5"}};
+  const auto with = conf::run(plugin("conformance_good_needs_param"), o);
+  for (const char* check : {"lifecycle.create_destroy", "lifecycle.start_stop_reset",
+                            "dataflow.outputs_well_formed", "dataflow.inputs_unmodified",
+                            "dataflow.odd_sizes", "dataflow.bad_input", "determinism",
+                            "threading.concurrent_instances"})
+    CHECK_OUTCOME(result(with, check), conf::Outcome::passed);
+  CHECK_FALSE(conf::has_failures(with));
+
+  o.params = {{"gain", "7"}};  // outside the param's range [0, 2]
+  const auto out_of_range = conf::run(plugin("conformance_good_needs_param"), o);
+  const auto& refused = result(out_of_range, "lifecycle.create_destroy");
+  CHECK_OUTCOME(refused, conf::Outcome::failed);
+  CHECK(contains(refused.message, "--param gain=7"));
+  CHECK(contains(refused.message, "out of range"));
+
+  o.node.clear();  // values for every node of a library are refused: they are one node's
+  CHECK_THROWS_AS(conf::run(plugin("conformance_good_needs_param"), o), std::invalid_argument);
+
+  const std::string exe = SACCADE_EXECUTABLE;
+  const std::string target = plugin("conformance_good_needs_param") + ":org.saccade_tests.good_needs_param";
+  auto good = run_command(exe + " validate " + target + " --param gain=1.5 2>&1");
+  CHECK(good.exit_code == 0);
+  CHECK(contains(good.out, "0 failed, 0 crashed, 0 timeout"));
+  auto malformed = run_command(exe + " validate " + target + " --param gain 2>&1");
+  CHECK(malformed.exit_code == 1);
+  CHECK(contains(malformed.out, "expected NAME=VALUE"));
+  auto whole_library = run_command(exe + " validate " + plugin("conformance_good_needs_param") +
+                                   " --param gain=1.5 2>&1");
+  CHECK(whole_library.exit_code == 1);
+  CHECK(contains(whole_library.out, "one node"));
+}
+
 TEST_CASE("check selection by glob or prefix") {
   CHECK(conf::matches("", "determinism"));
   CHECK(conf::matches("dataflow", "dataflow.odd_sizes"));

@@ -448,7 +448,7 @@ Verdict params_out_of_range(Context& ctx) {
     // Every boundary is a legal value: the host must accept it, and create must either work
     // or refuse it with a message.
     for (const auto& [text, what] : boundaries) {
-      host::ParamValues pv = default_params(*d);
+      host::ParamValues pv = default_params(*d, ctx);
       std::string m = pv.set(n, text);
       if (!m.empty()) {
         create_problems.push_back("param '" + n + "': the " + what + " value " + text +

@@ -58,6 +58,7 @@ struct Context {
   std::string library_path;
   int node_index = -1;  // -1 for library checks
   std::string node_id;
+  std::vector<std::pair<std::string, std::string>> params;  // Options::params, for this node
 
   // Loaded on demand.
   RawLibrary* raw();
@@ -107,7 +108,9 @@ void breadcrumb(const std::string& what);
 // ---- instances -------------------------------------------------------------------------------
 
 // Default params with REQUIRED ones filled with plausible values.
-host::ParamValues default_params(const saccade_node_descriptor_t& d);
+// The values the checks create instances with: the descriptor's defaults, a made-up value for
+// each required param, then the user's `params` (Options::params) over them.
+host::ParamValues default_params(const saccade_node_descriptor_t& d, const Context& ctx);
 
 // Creates an instance; throws CheckSkip if create fails with a message (the node cannot be
 // exercised with synthesized params), CheckFailure if it fails without one or a foreign

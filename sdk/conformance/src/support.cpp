@@ -10,7 +10,7 @@ namespace saccade::conformance::detail {
 
 using host::PacketRef;
 
-host::ParamValues default_params(const saccade_node_descriptor_t& d) {
+host::ParamValues default_params(const saccade_node_descriptor_t& d, const Context& ctx) {
   host::ParamValues pv(d);
   for (uint32_t i = 0; i < d.param_count; ++i) {
     const auto* p = d.params[i];
@@ -44,6 +44,10 @@ host::ParamValues default_params(const saccade_node_descriptor_t& d) {
       default: break;  // a required path cannot be synthesized
     }
   }
+  for (const auto& [name, text] : ctx.params) {
+    const std::string error = pv.set(name, text);
+    if (!error.empty()) throw CheckFailure("--param " + name + "=" + text + ": " + error);
+  }
   return pv;
 }
 
@@ -53,11 +57,12 @@ std::unique_ptr<host::NodeInstance> make_instance(Context& ctx,
                                                   bool set_breadcrumb) {
   auto info = ctx.node_info();
   if (!info) throw CheckSkip("the host does not load the library (see library.loads)");
-  host::ParamValues pv = params ? *params : default_params(*info->descriptor);
+  host::ParamValues pv = params ? *params : default_params(*info->descriptor, ctx);
   auto missing = pv.missing_required();
   if (!missing.empty())
     throw CheckSkip("required param '" + missing[0] +
-                    "' has no default and the validator cannot make up a value");
+                    "' has no default and the validator cannot make up a value (give it with "
+                    "--param " + missing[0] + "=VALUE)");
   host::InstanceOptions options;
   options.name = ctx.node_id;
   if (set_breadcrumb) breadcrumb("create");
@@ -68,7 +73,9 @@ std::unique_ptr<host::NodeInstance> make_instance(Context& ctx,
     std::string m = e.what();
     if (m.find("the plugin gave no message") != std::string::npos)
       throw CheckFailure("create returned NULL without a message (call host->set_error first): " + m);
-    throw CheckSkip("create with the default params failed: " + m);
+    throw CheckSkip(std::string(ctx.params.empty() ? "create with the default params failed: "
+                                                   : "create with the default and --param values failed: ") +
+                    m + (ctx.params.empty() ? " (--param NAME=VALUE sets the values it needs)" : ""));
   } catch (const std::exception& e) {
     throw CheckFailure(std::string("a C++ exception escaped from create: ") + e.what());
   } catch (...) {

@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace saccade::conformance {
@@ -25,6 +26,10 @@ struct Options {
   double timeout_s = 10;       // per check (one child process); exceeded = `timeout`
   std::string pattern;         // glob on check names ("dataflow.*"); a plain word is a prefix
   std::string node;            // only this node id ("" = every node of the library)
+  // Param values (name, text as in a config) set on every instance the checks create, over the
+  // defaults: for nodes that cannot be created without them (a rule base, a model). Only with
+  // `node`; a value the host refuses fails the checks that create instances, naming it.
+  std::vector<std::pair<std::string, std::string>> params;
 };
 
 // Names of every check, in the order they run, with a one-line description.
