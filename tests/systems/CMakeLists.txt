@@ -26,8 +26,8 @@ if(TARGET saccade AND TARGET saccade_drivers AND TARGET saccade_io AND TARGET sa
   # Disabled (listed by ctest as "Not Run (Disabled)") until the model reaches the paper's
   # figures: it currently measures precision 0.47, F 0.34 against modal truth boxes
   # (docs/systems.md §1: misses in frames without motion or speech cap the mean precision at
-  # 0.63, and the boxes cover 51 % of the person on the hits). Run it by hand: ctest --preset
-  # release -R ratajczak2016_eval, after removing DISABLED.
+  # 0.657 even for perfect boxes, and the boxes cover 51 % of the person on the hits). Run it
+  # by hand: ctest --preset release -R ratajczak2016_eval, after removing DISABLED.
   set_tests_properties(systems.ratajczak2016_eval PROPERTIES TIMEOUT 900 LABELS systems
                        DISABLED TRUE)
   add_test(NAME systems.sound_localization_eval
