@@ -33,6 +33,7 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace saccade::motion {
 namespace {
@@ -103,7 +104,9 @@ class MeanAbsDiff : public Node {
            std::to_string(src.rows) + "; restarting from this frame");
       have_previous_ = false;
     }
-    if (have_previous_) {
+    if (have_previous_ && in.format() == SACCADE_PIXEL_GRAY32F) {
+      max = float_box_mean_abs_diff(src, previous_, dst);
+    } else if (have_previous_) {
       cv::absdiff(src, previous_, difference_);
       cv::boxFilter(difference_, dst, CV_32F, cv::Size(kernel_, kernel_));
       if (!same_buffer(dst, out))
@@ -126,6 +129,99 @@ class MeanAbsDiff : public Node {
   }
 
  private:
+  // dst = box mean over kernel × kernel of |a − b| (float frames), borders as BORDER_REFLECT_101;
+  // returns its largest value. By hand, as one pass over the frames in float, because
+  // cv::absdiff, cv::boxFilter (which sums float rows in double) and the maximum take three:
+  // row sums go to a ring of kernel + 1 rows, the column sums slide down by one add and one
+  // subtract per pixel, and the maximum is taken on the way.
+  double float_box_mean_abs_diff(const cv::Mat& a, const cv::Mat& b, cv::Mat& dst) {
+    const int w = a.cols, h = a.rows, r = kernel_ / 2, k = kernel_;
+    ring_.create(k + 1, w, CV_32FC1);
+    padded_.resize(size_t(w + 2 * r));
+    rows_.resize(size_t(k));
+    int summed = -1;  // the last source row summed into the ring (row j in slot j % (k + 1))
+    auto sum_row = [&](int y) {
+      const float* pa = a.ptr<float>(y);
+      const float* pb = b.ptr<float>(y);
+      float* d = padded_.data() + r;
+      for (int x = 0; x < w; ++x) d[x] = std::abs(pa[x] - pb[x]);
+      for (int i = 1; i <= r; ++i) {
+        d[-i] = d[cv::borderInterpolate(-i, w, cv::BORDER_REFLECT_101)];
+        d[w - 1 + i] = d[cv::borderInterpolate(w - 1 + i, w, cv::BORDER_REFLECT_101)];
+      }
+      const float* in = padded_.data();
+      float* sum = ring_.ptr<float>(y % (k + 1));
+      int x = 0;
+#if CV_SIMD128
+      for (; x + 4 <= w; x += 4) {
+        cv::v_float32x4 acc = cv::v_load(in + x);
+        for (int j = 1; j < k; ++j) acc = acc + cv::v_load(in + x + j);
+        cv::v_store(sum + x, acc);
+      }
+#endif
+      for (; x < w; ++x) {
+        float acc = in[x];
+        for (int j = 1; j < k; ++j) acc += in[x + j];
+        sum[x] = acc;
+      }
+    };
+    const float scale = 1.0f / float(k * k);
+    float best = -std::numeric_limits<float>::infinity();
+    column_.resize(size_t(w));
+    float* acc = column_.data();
+    auto source = [&](int row) {  // the ring row of source row `row`, reflected into [0, h)
+      return ring_.ptr<float>(cv::borderInterpolate(row, h, cv::BORDER_REFLECT_101) % (k + 1));
+    };
+#if CV_SIMD128
+    const cv::v_float32x4 vscale = cv::v_setall_f32(scale);
+#endif
+    for (int y = 0; y < h; ++y) {
+      // The window's source rows, and the row leaving it, lie in [y - r - 1, y + r] ∩ [0, h).
+      for (const int last = std::min(y + r, h - 1); summed < last;) sum_row(++summed);
+      // The column sums slide down a row (one add, one subtract), re-summed exactly every
+      // kRefresh rows so that float rounding cannot accumulate.
+      const bool refresh = y % kRefresh == 0;
+      if (refresh) {
+        for (int i = 0; i < k; ++i) rows_[size_t(i)] = source(y - r + i);
+      } else {
+        rows_[0] = source(y + r);
+        rows_[1] = source(y - r - 1);
+      }
+      float* out = dst.ptr<float>(y);
+      int x = 0;
+#if CV_SIMD128
+      cv::v_float32x4 top = cv::v_setall_f32(best);
+      for (; x + 4 <= w; x += 4) {
+        cv::v_float32x4 sum;
+        if (refresh) {
+          sum = cv::v_load(rows_[0] + x);
+          for (int i = 1; i < k; ++i) sum = sum + cv::v_load(rows_[size_t(i)] + x);
+        } else {
+          sum = cv::v_load(acc + x) + cv::v_load(rows_[0] + x) - cv::v_load(rows_[1] + x);
+        }
+        cv::v_store(acc + x, sum);
+        const cv::v_float32x4 mean = sum * vscale;
+        top = cv::v_max(top, mean);
+        cv::v_store(out + x, mean);
+      }
+      best = std::max(best, cv::v_reduce_max(top));
+#endif
+      for (; x < w; ++x) {
+        float sum;
+        if (refresh) {
+          sum = rows_[0][x];
+          for (int i = 1; i < k; ++i) sum += rows_[size_t(i)][x];
+        } else {
+          sum = acc[x] + rows_[0][x] - rows_[1][x];
+        }
+        acc[x] = sum;
+        out[x] = sum * scale;
+        best = std::max(best, out[x]);
+      }
+    }
+    return double(best);
+  }
+
   // The largest value, as cv::minMaxLoc gives it for a finite map, in one pass without the
   // location bookkeeping (cv::minMaxLoc costs several times more at 640x480). OpenCV's
   // universal intrinsics: the compiler does not vectorize float max reductions by itself.
@@ -155,6 +251,11 @@ class MeanAbsDiff : public Node {
   int32_t previous_format_ = SACCADE_PIXEL_UNKNOWN;
   Retained previous_packet_;  // the previous input; previous_ is a view of it
   cv::Mat previous_, difference_;  // difference_ is reused between calls
+  static constexpr int kRefresh = 16;
+  cv::Mat ring_;                    // float path: row sums of the last kernel + 1 source rows
+  std::vector<float> column_;       // float path: the window's column sums
+  std::vector<float> padded_;       // float path: one row of |a − b| with its borders
+  std::vector<const float*> rows_;  // float path: the window's rows in ring_
 };
 
 }  // namespace

@@ -88,6 +88,33 @@ TEST_CASE("mean_abs_diff: a moving square equals numpy's box mean of |a - b|") {
   }
 }
 
+TEST_CASE("mean_abs_diff: float frames equal OpenCV's absdiff + boxFilter at any size") {
+  // The GRAY32F path is written by hand (sliding column sums); OpenCV's filters are the peer,
+  // on random frames in 0-255 with BORDER_REFLECT_101, from 1x1 up to 640x480.
+  Harness h;
+  for (const int kernel : {7, 3, 1}) {
+    auto node = h.make(kMeanAbsDiffId, {{"kernel", std::to_string(kernel)}});
+    for (const cv::Size size : {cv::Size(640, 480), cv::Size(61, 37), cv::Size(5, 3),
+                                cv::Size(1, 1), cv::Size(2, 9)}) {
+      CAPTURE(kernel);
+      CAPTURE(size.width);
+      CAPTURE(size.height);
+      cv::Mat a = random_mat(size.height, size.width, CV_32FC1, 11) * 255.0;
+      cv::Mat b = random_mat(size.height, size.width, CV_32FC1, 12) * 255.0;
+      h.run(*node, h.image(a, SACCADE_PIXEL_GRAY32F));
+      auto outs = h.run(*node, h.image(b, SACCADE_PIXEL_GRAY32F));
+      cv::Mat difference, expected;
+      cv::absdiff(b, a, difference);
+      cv::boxFilter(difference, expected, CV_32F, cv::Size(kernel, kernel));
+      CHECK(count_differences(mat_of(outs[0]), expected, 1e-3) == 0);
+      double top = 0;
+      cv::minMaxLoc(expected, nullptr, &top);
+      CHECK(outs[1].vector()->data[1] == doctest::Approx(top).epsilon(1e-5));
+      node->reset();
+    }
+  }
+}
+
 TEST_CASE("mean_abs_diff: the threshold decides detection") {
   Harness h;
   // A one-pixel change of 49 levels gives a box mean of exactly 1 around it.
