@@ -86,6 +86,18 @@ class TemporalBlend : public Node {
       blend_depth16(cv_view(in), out);
       return;
     }
+    const bool gray8 = f == SACCADE_PIXEL_GRAY8 || (color && grayscale_);
+    if (gray8 && have_ref_ && ref_format_ == f && ref_.cols == int(in.width()) &&
+        ref_.rows == int(in.height())) {
+      const cv::Mat src = cv_view(in);
+      if (color)
+        cv::cvtColor(src, gray8_,
+                     f == SACCADE_PIXEL_RGB8 ? cv::COLOR_RGB2GRAY : cv::COLOR_BGR2GRAY);
+      OutputImage out = ctx.alloc_image("reference", in.width(), in.height(), out_format);
+      if (in.has_intrinsics()) out.set_intrinsics(in.intrinsics());
+      blend_gray8(color ? gray8_ : src, out);
+      return;
+    }
     to_float(in, color);
 
     if (have_ref_ && (ref_.size() != current_.size() || ref_format_ != f)) {
@@ -151,6 +163,33 @@ class TemporalBlend : public Node {
   // The steady DEPTH16 case in one pass (to_float, blend_depth and the copy to the output fused:
   // a third of the memory traffic at 640x480), with the same arithmetic (no fused multiply-add).
   // OpenCV's universal intrinsics: the compiler does not vectorize the selects by itself.
+  // ref = a·x + (1 − a)·ref for 8-bit gray x, written to ref_ and the output in one pass: by
+  // hand because convertTo, addWeighted and copyTo take three passes over the float frame.
+  void blend_gray8(const cv::Mat& src, OutputImage& out) {
+    const float a = alpha_, b = 1.0f - alpha_;
+    for (int y = 0; y < ref_.rows; ++y) {
+      const uint8_t* s = src.ptr<uint8_t>(y);
+      float* r = ref_.ptr<float>(y);
+      float* d = out.row<float>(uint32_t(y));
+      int i = 0;
+#if CV_SIMD128
+      const cv::v_float32x4 va = cv::v_setall_f32(a), vb = cv::v_setall_f32(b);
+      for (; i + 4 <= ref_.cols; i += 4) {
+        const cv::v_float32x4 x =
+            cv::v_cvt_f32(cv::v_reinterpret_as_s32(cv::v_load_expand_q(s + i)));
+        const cv::v_float32x4 v = va * x + vb * cv::v_load(r + i);
+        cv::v_store(r + i, v);
+        cv::v_store(d + i, v);
+      }
+#endif
+      for (; i < ref_.cols; ++i) {
+        const float v = a * float(s[i]) + b * r[i];
+        r[i] = v;
+        d[i] = v;
+      }
+    }
+  }
+
   void blend_depth16(const cv::Mat& src, OutputImage& out) {
     const float a = alpha_, b = 1.0f - alpha_;
     for (int y = 0; y < ref_.rows; ++y) {

@@ -53,6 +53,16 @@ TEST_CASE("temporal_blend: color is grayscaled with cvtColor, or blended per cha
   PacketRef out = h.run(*gray, h.image(rgb, SACCADE_PIXEL_RGB8, 8))[0];
   CHECK(out.image()->format == SACCADE_PIXEL_GRAY32F);
   CHECK(count_differences(mat_of(out), expected) == 0);
+  // The next frames blend the gray of each: 0.8 * gray_t + 0.2 * reference.
+  for (unsigned k = 6; k < 9; ++k) {
+    const cv::Mat next = random_mat(7, 9, CV_8UC3, k);
+    cv::Mat g2, g2f;
+    cv::cvtColor(next, g2, cv::COLOR_RGB2GRAY);
+    g2.convertTo(g2f, CV_32F);
+    expected = 0.8 * g2f + 0.2 * expected;
+    out = h.run(*gray, h.image(next, SACCADE_PIXEL_RGB8, 8))[0];
+    CHECK(count_differences(mat_of(out), expected, 1e-4) == 0);
+  }
 
   auto color = h.make(kTemporalBlendId, {{"alpha", "0.5"}, {"grayscale", "false"}});
   const cv::Mat a(2, 3, CV_8UC3, cv::Scalar(10, 20, 30)), b(2, 3, CV_8UC3, cv::Scalar(20, 40, 60));
