@@ -118,7 +118,7 @@ class DepthBias : public Node {
           src, small_, size, 0.0f, [](uint16_t v) { return v != 0; },
           [to_m](uint16_t v) { return float(v) * to_m; });
     else
-      downsampler_.run<float>(src, small_, size, 0.0f, reading, [](float v) { return v; });
+      downsampler_.run_depth32f(src, small_, size, 0.0f);  // holes as reading() says
     for (int y = 0; y < size_; ++y) {
       const float* m = small_.ptr<float>(y);
       float* b = bias_.ptr<float>(y);

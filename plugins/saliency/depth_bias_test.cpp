@@ -154,3 +154,41 @@ TEST_CASE("depth_bias: without holes, area downsampling equals cv::resize INTER_
                             expected, 2e-5) == 0);
   }
 }
+
+TEST_CASE("depth_bias: float depth with holes equals INTER_AREA of the readings over their mask") {
+  // The weighted mean of the readings in a cell is area(v * mask) / area(mask), both with
+  // OpenCV's INTER_AREA weights; holes are 0, negative, NaN and infinite values.
+  Harness h;
+  auto node = h.make(kDepthBiasId, {{"closing", "1"}, {"max_depth", "10"}});
+  for (const cv::Size size : {cv::Size(640, 480), cv::Size(130, 99)}) {
+    CAPTURE(size);
+    cv::Mat m = random_mat(size.height, size.width, CV_32FC1, 21) * 8.0 + 0.5;
+    const cv::Mat holes = random_mat(size.height, size.width, CV_32FC1, 22);
+    cv::Mat mask(m.size(), CV_32FC1, cv::Scalar(1.0));
+    const float kinds[] = {0.0f, -1.0f, std::numeric_limits<float>::quiet_NaN(),
+                           std::numeric_limits<float>::infinity()};
+    for (int y = 0; y < m.rows; ++y)
+      for (int x = 0; x < m.cols; ++x)
+        if (holes.at<float>(y, x) < 0.2f) {  // a fifth of the pixels, and whole cells below
+          m.at<float>(y, x) = kinds[(x + y) % 4];
+          mask.at<float>(y, x) = 0;
+        }
+    m(cv::Rect(0, 0, size.width / 8, size.height / 8)).setTo(0.0f);
+    mask(cv::Rect(0, 0, size.width / 8, size.height / 8)).setTo(0.0f);
+    cv::Mat readings = m.mul(mask);
+    readings.setTo(0.0f, mask == 0);  // NaN * 0 is NaN
+    cv::Mat sum, weight;
+    cv::resize(readings, sum, cv::Size(64, 64), 0, 0, cv::INTER_AREA);
+    cv::resize(mask, weight, cv::Size(64, 64), 0, 0, cv::INTER_AREA);
+    const cv::Mat got = mat_of(h.run(*node, h.image(m, SACCADE_PIXEL_DEPTH32F, 8))[0]);
+    int empty = 0;
+    for (int y = 0; y < 64; ++y)
+      for (int x = 0; x < 64; ++x) {
+        const float w = weight.at<float>(y, x);
+        const float expected = w > 1e-6f ? 1.0f - sum.at<float>(y, x) / w / 10.0f : 0.0f;
+        empty += w <= 1e-6f;
+        CHECK(got.at<float>(y, x) == doctest::Approx(expected).epsilon(1e-4));
+      }
+    CHECK(empty > 0);  // the corner without readings
+  }
+}
