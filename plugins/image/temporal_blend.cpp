@@ -174,12 +174,19 @@ class TemporalBlend : public Node {
       int i = 0;
 #if CV_SIMD128
       const cv::v_float32x4 va = cv::v_setall_f32(a), vb = cv::v_setall_f32(b);
-      for (; i + 4 <= ref_.cols; i += 4) {
-        const cv::v_float32x4 x =
-            cv::v_cvt_f32(cv::v_reinterpret_as_s32(cv::v_load_expand_q(s + i)));
-        const cv::v_float32x4 v = va * x + vb * cv::v_load(r + i);
-        cv::v_store(r + i, v);
-        cv::v_store(d + i, v);
+      // Eight pixels a step: v_load_expand reads 8 bytes with no alignment requirement
+      // (v_load_expand_q would read 4 bytes as an int).
+      for (; i + 8 <= ref_.cols; i += 8) {
+        cv::v_uint32x4 low, high;
+        cv::v_expand(cv::v_load_expand(s + i), low, high);
+        const cv::v_float32x4 v0 = va * cv::v_cvt_f32(cv::v_reinterpret_as_s32(low)) +
+                                   vb * cv::v_load(r + i);
+        const cv::v_float32x4 v1 = va * cv::v_cvt_f32(cv::v_reinterpret_as_s32(high)) +
+                                   vb * cv::v_load(r + i + 4);
+        cv::v_store(r + i, v0);
+        cv::v_store(r + i + 4, v1);
+        cv::v_store(d + i, v0);
+        cv::v_store(d + i + 4, v1);
       }
 #endif
       for (; i < ref_.cols; ++i) {

@@ -138,7 +138,7 @@ class MeanAbsDiff : public Node {
     const int w = a.cols, h = a.rows, r = kernel_ / 2, k = kernel_;
     ring_.create(k + 1, w, CV_32FC1);
     padded_.resize(size_t(w + 2 * r));
-    rows_.resize(size_t(k));
+    rows_.resize(size_t(std::max(k, 2)));  // a sliding row uses two: entering, leaving
     int summed = -1;  // the last source row summed into the ring (row j in slot j % (k + 1))
     auto sum_row = [&](int y) {
       const float* pa = a.ptr<float>(y);
