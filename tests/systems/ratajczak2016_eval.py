@@ -434,6 +434,15 @@ def score(outputs, args, seeds_of):
     print(f"{ACCEPTANCE_ROW}, decision yes: precision {precision:.3f} (paper {PAPER_PRECISION}), "
           f"F-measure {f_measure:.3f} (paper {PAPER_F}): "
           f"{'reaches' if ok else 'MISSES'} the paper's figures")
+    # What no boxes can change: a frame with a person in which the decision kept no box scores
+    # 0, so perfect boxes in the others give at most hits / (hits + misses) for P, R and F.
+    c = results[(ACCEPTANCE_ROW, "yes")]["composition"]
+    if c["hits"] + c["misses"]:
+        print(f"{ACCEPTANCE_ROW}, decision yes, with perfect boxes: at most "
+              f"{c['hits'] / (c['hits'] + c['misses']):.3f} for precision, recall and F "
+              f"({c['misses']} of {c['hits'] + c['misses']} frames with a person in view have no "
+              f"box, {results[(ACCEPTANCE_ROW, 'no')]['composition']['misses']} without the "
+              f"decision)")
     return 0 if ok else 1
 
 
