@@ -160,9 +160,6 @@ class TemporalBlend : public Node {
     }
   }
 
-  // The steady DEPTH16 case in one pass (to_float, blend_depth and the copy to the output fused:
-  // a third of the memory traffic at 640x480), with the same arithmetic (no fused multiply-add).
-  // OpenCV's universal intrinsics: the compiler does not vectorize the selects by itself.
   // ref = a·x + (1 − a)·ref for 8-bit gray x, written to ref_ and the output in one pass: by
   // hand because convertTo, addWeighted and copyTo take three passes over the float frame.
   void blend_gray8(const cv::Mat& src, OutputImage& out) {
@@ -197,6 +194,9 @@ class TemporalBlend : public Node {
     }
   }
 
+  // The steady DEPTH16 case in one pass (to_float, blend_depth and the copy to the output fused:
+  // a third of the memory traffic at 640x480), with the same arithmetic (no fused multiply-add).
+  // OpenCV's universal intrinsics: the compiler does not vectorize the selects by itself.
   void blend_depth16(const cv::Mat& src, OutputImage& out) {
     const float a = alpha_, b = 1.0f - alpha_;
     for (int y = 0; y < ref_.rows; ++y) {

@@ -181,6 +181,7 @@ class CoarseBlobs : public Node {
       m->create(s, CV_32FC1);
     binary_.create(s, CV_8UC1);
     profile_.assign(size_t(size_), 0.0f);
+    across_.assign(size_t(size_), 0.0f);
   }
 
   void reset() { have_previous_ = false; }
@@ -323,7 +324,6 @@ class CoarseBlobs : public Node {
     const int labels =
         cv::connectedComponentsWithStats(binary_, labels_, stats_, centroids_, 8, CV_32S);
     std::fill(profile_.begin(), profile_.end(), 0.0f);
-    if (blob_) dst.setTo(0);
     int kept = 0;
     for (int k = 1; k < labels; ++k) {
       if (stats_.at<int>(k, cv::CC_STAT_AREA) < min_area_) continue;
@@ -332,17 +332,18 @@ class CoarseBlobs : public Node {
       const float metres = centroid_depth(k, int(std::lround(cx)), int(std::lround(cy)));
       const float sigma = std::clamp(sigma_at_1m_ / metres, sigma_min_, sigma_max_);
       const float inv = 1.0f / (2.0f * sigma * sigma);
-      if (blob_) {
+      if (blob_) {  // separable: the across profile times the vertical one
         const float sy = std::max(sigma_y_at_1m_ / metres, sigma_min_);
         const float inv_y = 1.0f / (2.0f * sy * sy);
+        for (int x = 0; x < size_; ++x) {
+          const float u = float(x - cx);
+          across_[size_t(x)] = std::exp(-u * u * inv);
+        }
         for (int y = 0; y < size_; ++y) {
           const float v = float(y - cy);
           const float gy = std::exp(-v * v * inv_y);
           float* d = dst.ptr<float>(y);
-          for (int x = 0; x < size_; ++x) {
-            const float u = float(x - cx);
-            d[x] += gy * std::exp(-u * u * inv);
-          }
+          for (int x = 0; x < size_; ++x) d[x] += gy * across_[size_t(x)];
         }
         continue;
       }
@@ -396,6 +397,7 @@ class CoarseBlobs : public Node {
   cv::Mat resized_, gray_, depth_, previous_gray_, previous_depth_, mean_, binary_;
   cv::Mat labels_, stats_, centroids_;
   std::vector<float> profile_;
+  std::vector<float> across_;  // shape blob: one blob's profile across x
 };
 
 }  // namespace

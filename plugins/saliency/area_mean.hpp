@@ -117,8 +117,9 @@ class Downsampler {
 
   // The same for float depth in metres, a reading being > 0 and finite (0, negative, NaN and
   // infinity are holes), rows first: each output row sums its source rows across the whole
-  // width in SIMD, then its cells add up the column runs of those 64 sums. Four times faster
-  // than run() at 640x480, whose inner loop is a scalar test per pixel.
+  // width in SIMD, then its cells add up the column runs of those sums. At 640x480 to 64x64
+  // depth_bias took 0.12 ms with it against 0.22 ms with run(), whose inner loop tests each
+  // pixel in scalar code.
   void run_depth32f(const cv::Mat& src, cv::Mat& dst, cv::Size size, float empty) {
     prepare(src, size);
     const int sw = src.cols;

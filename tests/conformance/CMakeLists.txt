@@ -61,4 +61,10 @@ if(TARGET saccade_fuzzy)
                    --param rules=${CMAKE_SOURCE_DIR}/configs/rules/interest.fll)
   set_tests_properties(validate.saccade_fuzzy.engine_with_rules PROPERTIES
                        FAIL_REGULAR_EXPRESSION "create with the default")
+  # A misspelt param of a node id is refused before any check runs, with a suggestion.
+  add_test(NAME validate.param_misspelt
+           COMMAND saccade validate saccade.fuzzy.engine --param rulez=x)
+  set_tests_properties(validate.param_misspelt PROPERTIES
+                       PASS_REGULAR_EXPRESSION "--param rulez=x: unknown param 'rulez' \\(did you mean 'rules'\\?\\)"
+                       FAIL_REGULAR_EXPRESSION "passed  ")
 endif()
