@@ -229,6 +229,7 @@ void Runner::Impl::build() {
     io.name = n->spec->name;
     io.base_dir = graph.base_dir.string();
     io.log = options.log;
+    io.threads = threads;
     if (mode == Mode::replay) io.clock = [this] { return replay_clock.load(std::memory_order_relaxed); };
     n->instance = std::make_unique<NodeInstance>(n->spec->info, n->spec->params.c_values(), packets,
                                                  std::move(io));

@@ -513,7 +513,13 @@ struct NodeInstance::HostState {
     auto& s = of(h);
     if (s.options.progress) s.options.progress(fraction, message ? message : "");
   }
-  static const void* get_extension(const saccade_host_t*, const char*) { return nullptr; }
+  static uint32_t thread_count(const saccade_host_t* h) { return of(h).options.threads; }
+  static const void* get_extension(const saccade_host_t* h, const char* id) {
+    static const saccade_ext_threads_t threads{sizeof(saccade_ext_threads_t), &thread_count};
+    if (id && std::strcmp(id, SACCADE_EXT_THREADS) == 0 && of(h).options.threads > 0)
+      return &threads;
+    return nullptr;
+  }
 };
 
 NodeInstance::NodeInstance(std::shared_ptr<const NodeInfo> info, std::vector<saccade_value_t> params,

@@ -270,6 +270,30 @@ TEST_CASE("opencv.hpp: views share the packet's memory and honour the stride") {
   CHECK_THROWS_AS(saccade::pixel_format_of(CV_64FC2), saccade::Error);
 }
 
+TEST_CASE("opencv.hpp: create sizes OpenCV's worker pool to the host's thread budget") {
+  Harness h;  // saccade_image, whose nodes include opencv.hpp
+  const auto info = h.registry.find("saccade.image.temporal_blend");
+  REQUIRE(info);
+  auto create_with = [&](uint32_t threads) {
+    saccade::host::InstanceOptions options;
+    options.name = "blend";
+    options.threads = threads;
+    saccade::host::ParamValues values(*info->descriptor);
+    return std::make_unique<NodeInstance>(info, values.c_values(), h.packets, options);
+  };
+  const int before = cv::getNumThreads();
+  cv::setNumThreads(5);
+  {
+    auto untouched = create_with(0);  // no budget: saccade.ext.threads/1 is not offered
+    CHECK(cv::getNumThreads() == 5);
+    auto one = create_with(1);  // `--threads 1`: OpenCV works on the calling thread
+    CHECK(cv::getNumThreads() == 1);
+    auto two = create_with(2);
+    CHECK(cv::getNumThreads() == 2);
+  }
+  cv::setNumThreads(before);
+}
+
 TEST_CASE("plugin.hpp: set_attribute overwrites by name, appends, and refuses a full object") {
   saccade_object_t o{};
   o.id = 7;

@@ -14,6 +14,8 @@ static_assert(std::is_standard_layout_v<saccade_node_descriptor_t>);
 static_assert(std::is_standard_layout_v<saccade_counter_t> && std::is_trivial_v<saccade_counter_t>);
 static_assert(std::is_standard_layout_v<saccade_ext_counters_t> &&
               std::is_trivial_v<saccade_ext_counters_t>);
+static_assert(std::is_standard_layout_v<saccade_ext_threads_t> &&
+              std::is_trivial_v<saccade_ext_threads_t>);
 static_assert(std::is_same_v<saccade_status_t, std::int32_t>);
 
 namespace {

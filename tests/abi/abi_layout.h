@@ -237,6 +237,9 @@ int saccade_abi_c_use(void);
   SACCADE_ABI_FIELD(saccade_ext_counters_t, struct_size)                                       \
   SACCADE_ABI_FIELD(saccade_ext_counters_t, count)                                             \
   SACCADE_ABI_FIELD(saccade_ext_counters_t, get)                                               \
+  SACCADE_ABI_SIZE(saccade_ext_threads_t)                                                      \
+  SACCADE_ABI_FIELD(saccade_ext_threads_t, struct_size)                                        \
+  SACCADE_ABI_FIELD(saccade_ext_threads_t, count)                                              \
   SACCADE_ABI_CONST(SACCADE_ABI_MAJOR)                                                         \
   SACCADE_ABI_CONST(SACCADE_ABI_MINOR)                                                         \
   SACCADE_ABI_CONST(SACCADE_TRAIN_INCREMENTAL)                                                 \

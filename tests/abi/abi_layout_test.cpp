@@ -53,6 +53,9 @@ TEST_CASE("layout matches the hand-computed LP64 values") {
   CHECK(sizeof(saccade_counter_t) == 136);
   CHECK(offsetof(saccade_ext_counters_t, count) == 8);
   CHECK(sizeof(saccade_ext_counters_t) == 24);
+  // ABI 1.4 threads: struct_size padded to 8, 1 pointer.
+  CHECK(offsetof(saccade_ext_threads_t, count) == 8);
+  CHECK(sizeof(saccade_ext_threads_t) == 16);
 }
 #endif
 

@@ -79,7 +79,7 @@ p = run("inspect", "test.valid.filter", "--plugin-path", PLUGIN_DIR)
 check(p.returncode == 0, f"inspect exit {p.returncode}: {p.stderr}")
 for pattern in [
     r"  File\s+" + re.escape(os.path.realpath(VALID)),
-    r"  Version\s+2\.0\.1", r"  ABI\s+1\.3\.0 \(host 1\.\d+\.\d+\)",
+    r"  Version\s+2\.0\.1", r"  ABI\s+1\.4\.0 \(host 1\.\d+\.\d+\)",
     r"Node test\.valid\.filter", r"  Name\s+Test filter", r"  Version\s+0\.1\.0-rc\.1\+build\.5",
     r"  Summary\s+Blends test frames\.", r"  Vendor\s+Saccade tests", r"  License\s+Apache-2\.0 OR MIT",
     r"  Kind\s+filter", r"  Tags\s+test", r"  Paper\s+Doe and Roe \(2020\), Sec\. 3\.1",
@@ -102,7 +102,7 @@ p = run("inspect", "test.valid.filter", "--json", "--plugin-path", PLUGIN_DIR)
 out = json.loads(p.stdout)
 check(out["format"] == "saccade.inspect/1", "inspect --json format")
 check(out["library"] == {"path": os.path.realpath(VALID), "name": "saccade-test-valid",
-                         "version": "2.0.1", "abi_version": "1.3.0"}, f"library: {out['library']}")
+                         "version": "2.0.1", "abi_version": "1.4.0"}, f"library: {out['library']}")
 check(len(out["nodes"]) == 1, "inspect ID shows one node")
 node = out["nodes"][0]
 expected = {"id": "test.valid.filter", "name": "Test filter", "version": "0.1.0-rc.1+build.5",

@@ -6,15 +6,37 @@
 //   saccade::OutputImage out = ctx.alloc_image("image", w, h, SACCADE_PIXEL_GRAY8);
 //   cv::Mat dst = saccade::cv_view(out);                    // writes go into the packet
 //   cv::cvtColor(in, dst, cv::COLOR_BGR2GRAY);              // dst must keep its size and type
+//
+// Including it also makes every node of the library size OpenCV's worker pool (one per process)
+// to the host's thread budget when the node is created (saccade.ext.threads/1): with
+// `--threads 1` OpenCV runs on the calling thread instead of starting a worker per core, which
+// spin between calls and oversubscribe the host's own threads.
 #pragma once
 
 #include <saccade/plugin.hpp>
 
 #include <opencv2/core.hpp>
 
+#include <algorithm>
 #include <string>
 
 namespace saccade {
+
+namespace detail {
+inline void follow_host_threads(const saccade_host_t* host) noexcept {
+  if (!host || !host->get_extension) return;
+  const auto* ext = static_cast<const saccade_ext_threads_t*>(
+      host->get_extension(host, SACCADE_EXT_THREADS));
+  if (!ext || !SACCADE_HAS_FIELD(ext, saccade_ext_threads_t, count) || !ext->count) return;
+  const int threads = static_cast<int>(std::clamp<uint32_t>(ext->count(host), 1, 1024));
+  try {
+    if (cv::getNumThreads() != threads) cv::setNumThreads(threads);
+  } catch (...) {
+    // A pool that cannot be resized keeps OpenCV's default: slower, never wrong.
+  }
+}
+inline const bool opencv_follows_host_threads = (create_hook = &follow_host_threads, true);
+}  // namespace detail
 
 // OpenCV type of a pixel format. Throws SACCADE_ERROR_UNSUPPORTED for unknown formats.
 inline int cv_type(int32_t format) {

@@ -473,6 +473,11 @@ class Descriptor {
 // The host of the instance being constructed (create is [main]; one at a time per thread).
 inline thread_local const saccade_host_t* constructing_host = nullptr;
 
+// Run by every node's create before the node is constructed, when set. Headers of the SDK that
+// wrap a library with a worker pool of its own install it (saccade/opencv.hpp: OpenCV's pool
+// follows the host's thread budget).
+inline void (*create_hook)(const saccade_host_t* host) noexcept = nullptr;
+
 inline void report(const saccade_host_t* host, const char* message) noexcept {
   if (host && host->set_error) host->set_error(host, (message && *message) ? message
                                                                             : "unspecified error");
@@ -1035,6 +1040,7 @@ struct Adapter {
         explicit HostScope(const saccade_host_t* h) { constructing_host = h; }
         ~HostScope() { constructing_host = nullptr; }
       } scope(host);
+      if (create_hook) create_hook(host);
       if constexpr (std::is_constructible_v<T, const Params&>) {
         inst->object = std::make_unique<T>(Params(d, params));
       } else {

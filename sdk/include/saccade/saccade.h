@@ -31,7 +31,7 @@ extern "C" {
  * ------------------------------------------------------------------------------------------- */
 
 #define SACCADE_ABI_MAJOR 1
-#define SACCADE_ABI_MINOR 3
+#define SACCADE_ABI_MINOR 4
 #define SACCADE_ABI_PATCH 0
 
 typedef struct saccade_version {
@@ -424,7 +424,7 @@ struct saccade_host {
    * negative when unknown. [any-thread] */
   void (*progress)(const saccade_host_t *host, double fraction, const char *message);
 
-  /* Returns the host extension with this id (e.g. "saccade.ext.clock/1") or NULL. [any-thread] */
+  /* Returns the host extension with this id (e.g. SACCADE_EXT_THREADS) or NULL. [any-thread] */
   const void *(*get_extension)(const saccade_host_t *host, const char *id);
 };
 
@@ -646,6 +646,27 @@ typedef struct saccade_ext_counters {
    * unchanged if `index` >= count or `out` is NULL. [any-thread] */
   bool (*get)(const saccade_node_t *self, uint32_t index, saccade_counter_t *out);
 } saccade_ext_counters_t;
+
+/* ---------------------------------------------------------------------------------------------
+ * Host extensions (ABI 1.4). A plugin asks for one with saccade_host_t.get_extension; the host
+ * returns a pointer to a struct valid until the instance is destroyed, or NULL when it does not
+ * offer the extension. Each struct starts with `struct_size`, as node extensions do.
+ * ------------------------------------------------------------------------------------------- */
+
+/* Threads: the host's thread budget. The host runs nodes on its own threads (`--threads`, the
+ * config's `threads`) and parallelizes across nodes. A node whose library keeps a worker pool of
+ * its own (OpenCV, OpenMP, TBB) sizes that pool to at most `count`, so the process uses the
+ * threads the user gave it and no more; the SDK's saccade/opencv.hpp does this for OpenCV. A
+ * host that sets no budget (one node run on files, the validator) does not offer it. (ABI 1.4) */
+#define SACCADE_EXT_THREADS "saccade.ext.threads/1"
+
+typedef struct saccade_ext_threads {
+  uint32_t struct_size;
+
+  /* Threads the host runs nodes on, at least 1; the same for every call on a host. With 1, a
+   * node runs all its work on the thread that calls it. [any-thread] */
+  uint32_t (*count)(const saccade_host_t *host);
+} saccade_ext_threads_t;
 
 /* Planned extension ids (defined by later minor versions of this header):
  * "saccade.ext.tunable/1" change TUNABLE params while running

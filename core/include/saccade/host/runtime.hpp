@@ -125,6 +125,9 @@ struct InstanceOptions {
   LogSink log;               // default: stderr
   std::function<int64_t()> clock;  // default: steady clock
   std::function<void(double, const std::string&)> progress;  // default: ignored
+  // The thread budget offered as saccade.ext.threads/1 (the runner's thread count); 0: the
+  // extension is not offered.
+  uint32_t threads = 0;
 };
 
 // A live node instance. Not copyable. Lifecycle calls are [main]; process is serial.
