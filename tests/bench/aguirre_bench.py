@@ -16,8 +16,8 @@ without it (the disparity replayed), on frames replayed from memory.
      stereo     the replay gives left and right; SGBM and everything after it are timed
      no-stereo  the replay gives left and the recorded disparity; the disparity node is left
                 out, so reprojection, plan view, ..., the fuzzy engine are timed
-   and runs `saccade bench --threads 1` on each with OpenCV's own thread pool off
-   (OPENCV_FOR_THREADS_NUM=1), and once more with one repetition: the difference of the two
+   and runs `saccade bench --threads 1` on each (the nodes size OpenCV's pool to the host's one
+   thread: saccade.ext.threads/1, docs/abi.md), and once more with one repetition: the difference of the two
    processes' CPU times over the extra frames is the CPU time per frame.
 4. Prints per scene and mode the median latency (the sum of the node medians without the replay
    source: on one thread the nodes run one after the other), its rate, the CPU time per frame,
@@ -48,8 +48,6 @@ FPS_LINE = re.compile(
     rf"^(\d+) frames x (\d+) repetitions \(after 1 warm-up\): median ({NUMBER}) fps", re.M)
 PEOPLE = (1, 3, 5)
 TARGETS = {"no-stereo": 200.0, "stereo": 30.0}  # Hz on one core (the issue's)
-# OpenCV's own thread pool off as well (SGBM is parallel otherwise): everything on one core.
-ONE_THREAD = dict(os.environ, OPENCV_FOR_THREADS_NUM="1")
 
 
 def parse_args():
@@ -89,7 +87,7 @@ def parse_args():
 def run(cmd, what):
     """Runs cmd on one thread; returns (stdout, CPU seconds of the child). Exits on failure."""
     t0 = os.times()
-    p = subprocess.run(cmd, capture_output=True, text=True, env=ONE_THREAD)
+    p = subprocess.run(cmd, capture_output=True, text=True)
     t1 = os.times()
     if p.returncode != 0:
         sys.exit(f"{what} failed (exit {p.returncode}): {' '.join(cmd)}\n{p.stdout}{p.stderr}")
@@ -229,7 +227,7 @@ def main():
     try:
         print(f"System 2 (Aguirre et al.) benchmark: {args.config}")
         print(f"  {args.frames} frames per repetition (the recording looped), {args.repeat} "
-              f"repetitions after a warm-up, 1 thread, OPENCV_FOR_THREADS_NUM=1")
+              f"repetitions after a warm-up, 1 thread")
         print(f"  load: {' '.join(f'{x:.2f}' for x in os.getloadavg())} (1, 5, 15 min), "
               f"{os.cpu_count()} cores")
         for people in args.people:

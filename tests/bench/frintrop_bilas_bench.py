@@ -12,7 +12,7 @@ configs/frintrop_bilas.yaml on one thread, on bimodal scans replayed from memory
    nodes saccade.io.* and the classifier stage of §6) is left out; a second
    copy has saccade.fusion.itti_normalize (Itti's N(), its default params) in place of every
    saccade.fusion.uniqueness (w() and n(0, m)).
-3. Runs `saccade bench --threads 1` on each (OpenCV's thread pool limited to one thread too),
+3. Runs `saccade bench --threads 1` on each (the nodes size OpenCV's pool to the host's one thread: saccade.ext.threads/1),
    with the focus node set to 1 focus (time to the first focus) and to 5 foci, the variants
    interleaved in the same run and repeated; prints the medians of the per-scan time (the sum
    of the node medians without the replay source), the per-node breakdown at 5 foci, the ratio
@@ -89,15 +89,12 @@ def parse_args():
     return args
 
 
-# OpenCV's own thread pool off as well, so that every node runs on the one thread (as the
-# nodes' timing cases do with cv::setNumThreads(1)).
-ONE_THREAD = dict(os.environ, OPENCV_FOR_THREADS_NUM="1")
 
 
 def run(cmd, what):
     """Runs cmd; returns (stdout, CPU seconds of the child)."""
     t0 = os.times()
-    p = subprocess.run(cmd, capture_output=True, text=True, env=ONE_THREAD)
+    p = subprocess.run(cmd, capture_output=True, text=True)
     t1 = os.times()
     if p.returncode != 0:
         sys.exit(f"{what} failed (exit {p.returncode}): {' '.join(cmd)}\n{p.stdout}{p.stderr}")
