@@ -102,10 +102,13 @@ nodes:
   # only up to about 1 m at 320x240 (docs/nodes/detect.md). 96 rather than the node's 64: on
   # the approach and crossing scenes (tests/systems/aguirre_detection_eval.py --full) it
   # doubles the people confirmed (recall 0.13 -> 0.27 and 0.22 -> 0.54), precision 1 either way.
+  # Faces fill about half of the widened region's width, so windows below 0.35 of it are not
+  # searched: 28 % less time per frame with 3 people, the same people confirmed but for 5 of
+  # 1140 frames of the crossing scene (docs/nodes/detect.md).
   faces:
     plugin: saccade.detect.cascade
     inputs: { image: camera.left, candidates: { from: candidates.objects, sync: exact } }
-    params: { keep: all, margin: 0.2, min_region: 96 }
+    params: { keep: all, margin: 0.2, min_region: 96, face_size: [0.35, 1] }
 
   # §2: Kalman prediction, Hungarian assignment on position and the torso colour 40 cm below
   # the head top, colour model updated over time; a track starts once a face confirmed it.
