@@ -60,11 +60,14 @@ nodes:
   # §2: stereo matching. The paper says only "sub-pixel interpolation" (§4); SGBM gives
   # disparities in 1/16 px.
   # open: the matcher and its params: OpenCV's SGBM with the node's defaults (48 disparities:
-  # people from 0.63 m; block 5), which the plan-view tests use on this scene.
+  # people from 0.63 m; block 5), which the plan-view tests use on this scene. The images are
+  # padded on the left before matching (pad_left), so the 48 left columns, which SGBM leaves
+  # without disparity, get the disparities they can have: a person there is seen whole (the
+  # approach scene's ben, 25 deg left, was never confirmed without it; docs/systems.md).
   disparity:
     plugin: saccade.stereo.disparity
     inputs: { left: camera.left, right: { from: camera.right, sync: exact } }
-    params: { algorithm: sgbm }
+    params: { algorithm: sgbm, pad_left: true }
 
   # §2: "translated to a robot reference system, placed at the center of the robot at ground
   # level in the direction of the heading"; the scene's mount is 1.2 m up, 0.1 m forward.

@@ -7,7 +7,8 @@
 //        format; color is converted to gray first) → out `disparity` (GRAY32F, left image
 //        geometry, disparity in pixels with OpenCV's 1/16 px sub-pixel steps; 0 = no disparity:
 //        unmatched, filtered out, or in the `min_disparity + num_disparities` columns at the
-//        left border the matcher cannot search; the left image's intrinsics are copied).
+//        left border the matcher cannot search unless `pad_left`; the left image's intrinsics
+//        are copied).
 // Params (OpenCV's names in snake case, its meanings and ranges; the defaults suit 320x240):
 //   algorithm            enum sgbm|bm (default sgbm)
 //   min_disparity        int px [0, 1024] (0); negative disparities are not supported, so that
@@ -25,6 +26,12 @@
 //   pre_filter_type      enum xsobel|normalized_response (xsobel), bm only
 //   pre_filter_size      int px [5, 255] (9), odd, bm only
 //   texture_threshold    int [0, 1<<20] (10), bm only
+//   pad_left             bool (false): pad both images on the left by min_disparity +
+//                        num_disparities black columns before matching and crop the result,
+//                        so that the border columns get the disparities they can have: a
+//                        pixel in column x is matched at disparities up to x (its match lies
+//                        at x - d in the right image); larger ones, which would match the
+//                        padding, are set to 0. Costs the matcher that many columns more.
 //
 //   disparity:
 //     plugin: saccade.stereo.disparity
@@ -128,7 +135,11 @@ class Disparity : public Node {
         .param(Param::Int("texture_threshold", 10)
                    .range(0, 1 << 20)
                    .doc("bm: blocks with less texture than this get no disparity (OpenCV "
-                        "textureThreshold)."));
+                        "textureThreshold)."))
+        .param(Param::Bool("pad_left", false)
+                   .doc("Pad both images on the left by min_disparity + num_disparities black "
+                        "columns before matching, so that the left border gets disparities up "
+                        "to its column instead of none."));
   }
 
   explicit Disparity(const Params& p) {
@@ -148,6 +159,7 @@ class Disparity : public Node {
       throw std::invalid_argument(std::string(kNode) + ": param 'p2' = " + std::to_string(p2) +
                                   " must exceed param 'p1' = " + std::to_string(p1));
     min_disparity_ = static_cast<int>(p.get_int("min_disparity"));
+    if (p.get_bool("pad_left")) pad_ = min_disparity_ + static_cast<int>(num);
     const int speckle_window = static_cast<int>(p.get_int("speckle_window_size"));
     const int speckle_range = static_cast<int>(p.get_int("speckle_range"));
     if (bm) {
@@ -189,7 +201,14 @@ class Disparity : public Node {
     to_gray(cv_view(left), left.format(), gray_left_);
     to_gray(cv_view(right), right.format(), gray_right_);
     try {
-      matcher_->compute(gray_left_, gray_right_, raw_);
+      if (pad_ > 0) {
+        cv::copyMakeBorder(gray_left_, padded_left_, 0, 0, pad_, 0, cv::BORDER_CONSTANT, 0);
+        cv::copyMakeBorder(gray_right_, padded_right_, 0, 0, pad_, 0, cv::BORDER_CONSTANT, 0);
+        matcher_->compute(padded_left_, padded_right_, padded_raw_);
+        raw_ = padded_raw_.colRange(pad_, padded_raw_.cols);
+      } else {
+        matcher_->compute(gray_left_, gray_right_, raw_);
+      }
     } catch (const cv::Exception& e) {
       throw Error(SACCADE_ERROR_BAD_INPUT, std::string(kNode) + ": inputs 'left'/'right' (" +
                                                describe_image(left) +
@@ -200,12 +219,16 @@ class Disparity : public Node {
     if (left.has_intrinsics()) out.set_intrinsics(left.intrinsics());
     // OpenCV marks "no disparity" by (min_disparity - 1) * 16; anything below min_disparity * 16
     // is invalid. Fixed point with 4 fractional bits.
+    // With padding, a disparity above the column would match the padding: none.
     const int16_t lowest = static_cast<int16_t>(min_disparity_ * 16);
     for (int y = 0; y < raw_.rows; ++y) {
       const int16_t* src = raw_.ptr<int16_t>(y);
       float* dst = out.row<float>(static_cast<uint32_t>(y));
-      for (int x = 0; x < raw_.cols; ++x)
-        dst[x] = src[x] >= lowest && src[x] > 0 ? static_cast<float>(src[x]) * (1.0f / 16.0f) : 0.0f;
+      for (int x = 0; x < raw_.cols; ++x) {
+        const bool valid = src[x] >= lowest && src[x] > 0 &&
+                           (pad_ == 0 || src[x] <= 16 * x);
+        dst[x] = valid ? static_cast<float>(src[x]) * (1.0f / 16.0f) : 0.0f;
+      }
     }
   }
 
@@ -223,7 +246,8 @@ class Disparity : public Node {
 
   cv::Ptr<cv::StereoMatcher> matcher_;
   int min_disparity_ = 0;
-  cv::Mat gray_left_, gray_right_, raw_;
+  int pad_ = 0;  // columns of padding on the left (pad_left), 0 = none
+  cv::Mat gray_left_, gray_right_, raw_, padded_left_, padded_right_, padded_raw_;
 };
 
 }  // namespace

@@ -104,6 +104,36 @@ TEST_CASE("disparity: a pair shifted by 9 px gives 9 px; the left border has non
   }
 }
 
+TEST_CASE("disparity: pad_left gives the left border the disparities it can have") {
+  Harness h;
+  auto [l, r] = shifted_pair(160, 120, 9);
+  for (std::string algorithm : {"sgbm", "bm"}) {
+    CAPTURE(algorithm);
+    auto plain = h.make(kId, {{"algorithm", algorithm}, {"num_disparities", "32"}});
+    auto padded = h.make(kId, {{"algorithm", algorithm}, {"num_disparities", "32"},
+                               {"pad_left", "true"}});
+    const std::vector<PacketRef> in = {h.image(l, SACCADE_PIXEL_GRAY8),
+                                       h.image(r, SACCADE_PIXEL_GRAY8)};
+    const cv::Mat d = mat_of(h.run(*padded, in)[0]);
+    const cv::Mat without = mat_of(h.run(*plain, in)[0]);
+    REQUIRE(d.size() == l.size());
+    // Columns 12..31, which the plain matcher leaves empty, now hold the true 9 px (the first
+    // columns lose the block's half and the shift itself: right(x - 9) exists from x = 9 on).
+    CHECK(cv::countNonZero(without.colRange(12, 32)) == 0);
+    const cv::Mat border = d(cv::Rect(12, 10, 20, 100));
+    CHECK(cv::countNonZero(cv::abs(border - 9.0f) <= 0.25f) > 0.9 * border.total());
+    // Nothing in a column x exceeds x: such a match would lie in the padding.
+    for (int x = 0; x < 32; ++x) {
+      double lo = 0, hi = 0;
+      cv::minMaxLoc(d.col(x), &lo, &hi);
+      CHECK_MESSAGE(hi <= x, "column " << x << " has disparity " << hi);
+    }
+    // Away from the border the padding changes (almost) nothing.
+    const cv::Mat a = d(cv::Rect(64, 10, 90, 100)), b = without(cv::Rect(64, 10, 90, 100));
+    CHECK(cv::countNonZero(cv::abs(a - b) > 0.25f) < 0.01 * a.total());
+  }
+}
+
 TEST_CASE("disparity: color inputs are matched as their gray conversion; intrinsics copied") {
   Harness h;
   auto [l, r] = shifted_pair(96, 64, 5);
