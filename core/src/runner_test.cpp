@@ -489,3 +489,23 @@ TEST_CASE("counters: the run profile carries them, replay and live, counted sinc
     if (mode == Mode::replay) CHECK(again.counters[1].value == 8);
   }
 }
+
+TEST_CASE("threads: nodes see the runner's thread count as the host's budget") {
+  for (const Mode mode : {Mode::replay, Mode::live}) {
+    for (const uint32_t n : {1u, 3u}) {
+      CAPTURE(int(mode));
+      CAPTURE(n);
+      GraphSpec g;
+      g.mode = mode;
+      add_node(g, graph_registry(), "src", "test.graph.counter", {{"count", "2"}, {"rate_hz", "1000"}});
+      add_node(g, graph_registry(), "budget", "test.graph.threads");
+      add_edge(g, "src.value", "budget.in");
+      Runner runner(std::move(g), threads(n));
+      std::map<std::string, std::vector<Recorded>> out;
+      auto& seen = record(runner, "budget.out", out);
+      runner.run();
+      REQUIRE(seen.size() == 2);
+      for (const auto& r : seen) CHECK(r.v == std::vector<float>{float(n)});
+    }
+  }
+}

@@ -3,8 +3,9 @@
 // image per tick; a feedback source (a filter whose only input, a command, comes through a delay
 // edge, so the runner steps it like a source); a vector
 // pass-through, an image forwarder, an adder of two inputs (the second any number of packets), a
-// slow sink, a JSON-lines recording sink, a node failing at a chosen frame and a forwarder
-// offering counters (saccade.ext.counters/1). Timestamps of the
+// slow sink, a JSON-lines recording sink, a node failing at a chosen frame, a forwarder
+// offering counters (saccade.ext.counters/1) and one reporting the host's thread budget
+// (saccade.ext.threads/1). Timestamps of the
 // sources are start_ns + i * 1e9 / rate_hz, or the host clock when pacing in real time.
 #include <saccade/plugin.hpp>
 
@@ -285,7 +286,28 @@ class Tally : public saccade::Node {
   std::atomic<uint64_t> seen_{0}, multiples_{0};
 };
 
+// out = [the host's thread budget as the node saw it at create], one per input packet.
+class Threads : public saccade::Node {
+ public:
+  static Description describe() {
+    return test_node("test.graph.threads")
+        .summary("reports the host's thread budget")
+        .kind(SACCADE_KIND_FILTER)
+        .flags(SACCADE_NODE_DETERMINISTIC)
+        .input(Port::of("in", SACCADE_TYPE_VECTOR).doc("any vector: the trigger"))
+        .output(Port::of("out", SACCADE_TYPE_VECTOR).doc("[saccade.ext.threads/1 count, 0 = none]"));
+  }
+  Threads() : threads_(host_threads()) {}
+  void process(Context& ctx) {
+    auto v = ctx.alloc_vector("out", 1, false);
+    v->data[0] = float(threads_);
+  }
+
+ private:
+  uint32_t threads_;
+};
+
 }  // namespace
 
 SACCADE_PLUGIN("test-graph", "1.0.0", Counter, FeedbackSource, Passthrough, ImageForward, Adder,
-               SlowSink, JsonLinesSink, FailAt, Tally);
+               SlowSink, JsonLinesSink, FailAt, Tally, Threads);

@@ -24,11 +24,9 @@ namespace saccade {
 
 namespace detail {
 inline void follow_host_threads(const saccade_host_t* host) noexcept {
-  if (!host || !host->get_extension) return;
-  const auto* ext = static_cast<const saccade_ext_threads_t*>(
-      host->get_extension(host, SACCADE_EXT_THREADS));
-  if (!ext || !SACCADE_HAS_FIELD(ext, saccade_ext_threads_t, count) || !ext->count) return;
-  const int threads = static_cast<int>(std::clamp<uint32_t>(ext->count(host), 1, 1024));
+  const uint32_t budget = host_threads(host);
+  if (budget == 0) return;
+  const int threads = static_cast<int>(std::min<uint32_t>(budget, 1024));
   try {
     if (cv::getNumThreads() != threads) cv::setNumThreads(threads);
   } catch (...) {

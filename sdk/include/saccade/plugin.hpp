@@ -473,6 +473,15 @@ class Descriptor {
 // The host of the instance being constructed (create is [main]; one at a time per thread).
 inline thread_local const saccade_host_t* constructing_host = nullptr;
 
+// The host's thread budget (saccade.ext.threads/1), or 0 when the host offers none.
+inline uint32_t host_threads(const saccade_host_t* host) noexcept {
+  if (!host || !host->get_extension) return 0;
+  const auto* ext =
+      static_cast<const saccade_ext_threads_t*>(host->get_extension(host, SACCADE_EXT_THREADS));
+  if (!ext || !SACCADE_HAS_FIELD(ext, saccade_ext_threads_t, count) || !ext->count) return 0;
+  return ext->count(host);
+}
+
 // Run by every node's create before the node is constructed, when set. Headers of the SDK that
 // wrap a library with a worker pool of its own install it (saccade/opencv.hpp: OpenCV's pool
 // follows the host's thread budget).
@@ -941,6 +950,9 @@ class Node {
   // Keeps a packet past the current call.
   Retained retain(const Packet& p) const { return Retained(host_, p.raw()); }
   int64_t now_ns() const { return host_->now_ns(host_); }
+  // Threads the host runs nodes on (saccade.ext.threads/1), 0 when it sets no budget: the
+  // most a library's own worker pool may use.
+  uint32_t host_threads() const { return detail::host_threads(host_); }
   void progress(double fraction, const std::string& message) const {
     if (host_->progress) host_->progress(host_, fraction, message.c_str());
   }
