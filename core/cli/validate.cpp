@@ -7,6 +7,8 @@
 #include "verbs.hpp"
 
 #include <saccade/conformance.hpp>
+#include <saccade/host/io.hpp>
+#include <saccade/host/runtime.hpp>
 
 #include <filesystem>
 #include <iostream>
@@ -26,6 +28,7 @@ struct ValidateOptions {
   double timeout_s = 10;
   std::string pattern;
   std::vector<std::string> params;  // NAME=VALUE
+  std::vector<std::string> inputs;  // PORT=FILE
 };
 
 void run_validate(const ValidateOptions& o) {
@@ -48,6 +51,14 @@ void run_validate(const ValidateOptions& o) {
       throw Error("validate: --param '" + text + "': expected NAME=VALUE (e.g. --param rules=engine.fll)");
     options.params.emplace_back(text.substr(0, eq), text.substr(eq + 1));
   }
+  for (const auto& text : o.inputs) {
+    const auto eq = text.find('=');
+    if (eq == std::string::npos || eq == 0 || eq + 1 == text.size())
+      throw Error("validate: --input '" + text + "': expected PORT=FILE (e.g. --input camera=camera.json)");
+    const fs::path file = text.substr(eq + 1);
+    if (!fs::is_regular_file(file)) throw Error("validate: --input " + text + ": no such file");
+    options.inputs.emplace_back(text.substr(0, eq), fs::absolute(file).string());
+  }
   fs::path library;
   if (looks_like_library(o.target)) {
     // The library is never loaded here: only the check processes touch plugin code.
@@ -61,6 +72,8 @@ void run_validate(const ValidateOptions& o) {
     library = file;
     if (!options.params.empty() && options.node.empty())
       throw Error("validate: --param sets the params of one node: give LIB.so:ID or the node id");
+    if (!options.inputs.empty() && options.node.empty())
+      throw Error("validate: --input feeds one node: give LIB.so:ID or the node id");
   } else {
     auto resolved = resolve_nodes(o.target);
     if (resolved.nodes.empty()) throw Error("validate: unknown plugin '" + o.target + "'");
@@ -72,6 +85,26 @@ void run_validate(const ValidateOptions& o) {
       if (auto error = values.set(name, text); !error.empty())
         throw Error("validate: --param " + name + "=" + text + ": " + error + " (saccade inspect " +
                     o.target + " lists the params)");
+    // And a file that cannot feed its port: read it once, as the checks will.
+    const saccade_node_descriptor_t& d = *resolved.nodes.front()->descriptor;
+    for (const auto& [port, file] : options.inputs) {
+      const saccade_port_desc_t* input = nullptr;
+      std::string names;
+      for (uint32_t i = 0; i < d.port_count; ++i) {
+        if (d.ports[i]->direction != SACCADE_PORT_INPUT) continue;
+        names += std::string(names.empty() ? "" : ", ") + d.ports[i]->name;
+        if (port == d.ports[i]->name) input = d.ports[i];
+      }
+      if (!input)
+        throw Error("validate: --input " + port + "=" + file + ": " + o.target + " has no input '" +
+                    port + "' (its inputs: " + (names.empty() ? "none" : names) + ")");
+      try {
+        host::PacketFactory packets;
+        host::read_packet(packets, 1, *input, file);
+      } catch (const std::exception& e) {
+        throw Error("validate: --input " + port + "=" + file + ": " + e.what());
+      }
+    }
   }
   bool matched = false;
   for (const auto& c : conf::checks()) matched |= conf::matches(o.pattern, c.name);
@@ -103,6 +136,9 @@ void add_validate_verb(CLI::App& app) {
   verb->add_option("--param", o->params,
                    "NAME=VALUE: a param of the node for every instance the checks create (repeatable; "
                    "for nodes that need e.g. a model or a rule base)");
+  verb->add_option("--input", o->inputs,
+                   "PORT=FILE: read this input port from FILE (the formats of `saccade node`) instead "
+                   "of synthesizing it (repeatable; for inputs such as a camera geometry vector)");
   verb->add_flag("--list-checks", o->list, "List the checks and exit");
   verb->callback([o] { run_validate(*o); });
 }

@@ -54,6 +54,32 @@ endforeach()
 
 saccade_unity_build(saccade_conformance_tests)
 
+# Nodes whose vector inputs have a layout the validator cannot make up (a camera geometry, a
+# plan-view grid), checked with files for those ports (--input): without them their dataflow
+# checks are skipped ("process refused every synthesized input").
+if(TARGET saccade_people)
+  set(_inputs ${CMAKE_CURRENT_SOURCE_DIR}/inputs)
+  add_test(NAME validate.saccade_people.plan_view_with_inputs
+           COMMAND saccade validate saccade.people.plan_view
+                   --input camera=${_inputs}/camera_320x240.json)
+  set_tests_properties(validate.saccade_people.plan_view_with_inputs PROPERTIES
+                       PASS_REGULAR_EXPRESSION "passed   determinism"
+                       FAIL_REGULAR_EXPRESSION "refused every synthesized input|refused the synthesized input")
+  add_test(NAME validate.saccade_people.candidates_with_inputs
+           COMMAND saccade validate saccade.people.candidates
+                   --input grid=${_inputs}/plan_grid_64x48.json --input camera=${_inputs}/camera_320x240.json)
+  set_tests_properties(validate.saccade_people.candidates_with_inputs PROPERTIES
+                       PASS_REGULAR_EXPRESSION "passed   determinism"
+                       FAIL_REGULAR_EXPRESSION "refused every synthesized input|refused the synthesized input")
+  # A port the node does not have is refused before any check runs, naming its inputs.
+  add_test(NAME validate.input_unknown_port
+           COMMAND saccade validate saccade.people.plan_view
+                   --input camra=${_inputs}/camera_320x240.json)
+  set_tests_properties(validate.input_unknown_port PROPERTIES
+                       PASS_REGULAR_EXPRESSION "has no input 'camra' \\(its inputs: points, camera\\)"
+                       FAIL_REGULAR_EXPRESSION "passed  ")
+endif()
+
 # A node that cannot be created with its defaults, checked with the values it needs (--param).
 if(TARGET saccade_fuzzy)
   add_test(NAME validate.saccade_fuzzy.engine_with_rules

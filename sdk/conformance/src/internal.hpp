@@ -59,6 +59,7 @@ struct Context {
   int node_index = -1;  // -1 for library checks
   std::string node_id;
   std::vector<std::pair<std::string, std::string>> params;  // Options::params, for this node
+  std::vector<std::pair<std::string, std::string>> inputs;  // Options::inputs, for this node
 
   // Loaded on demand.
   RawLibrary* raw();
@@ -143,11 +144,18 @@ struct Shape {
   uint32_t audio_channels = 1;
 };
 
-// "" if the validator can synthesize every input of the node, else the reason.
+// Input files the user gave (Options::inputs) for the node the checks run on. Set once per
+// check process, before the check (run_check_here); make_inputs reads these ports from them.
+void set_given_inputs(const std::vector<std::pair<std::string, std::string>>& inputs);
+// Whether the user gave a file for this input port.
+bool input_given(const char* port_name);
+
+// "" if the validator can synthesize (or was given) every input of the node, else the reason.
 std::string unsupported_inputs(const saccade_node_descriptor_t& d);
 std::vector<const saccade_port_desc_t*> ports_of(const saccade_node_descriptor_t& d,
                                                  int32_t direction);
-// One packet per input port (every input, optional ones included).
+// One packet per input port (every input, optional ones included): read from the given file,
+// else synthesized for `shape` and `frame`.
 std::vector<std::vector<host::PacketRef>> make_inputs(host::PacketFactory& f,
                                                       const saccade_node_descriptor_t& d,
                                                       const Shape& shape, int frame);

@@ -408,7 +408,11 @@ CheckResult run_one(const CheckDef& def, const std::string& path, int index,
         ctx.library_path = path;
         ctx.node_index = index;
         ctx.node_id = id;
-        if (index >= 0) ctx.params = options.params;
+        if (index >= 0) {
+          ctx.params = options.params;
+          ctx.inputs = options.inputs;
+          set_given_inputs(options.inputs);
+        }
         return verdict_json(run_check_here(def, ctx));
       },
       options.timeout_s);
@@ -439,6 +443,8 @@ CheckResult run_one(const CheckDef& def, const std::string& path, int index,
 std::vector<CheckResult> run(const std::filesystem::path& library, const Options& options) {
   if (!options.params.empty() && options.node.empty())
     throw std::invalid_argument("conformance: param values need one node (Options::node)");
+  if (!options.inputs.empty() && options.node.empty())
+    throw std::invalid_argument("conformance: input files need one node (Options::node)");
   std::vector<CheckResult> results;
   const std::string path = std::filesystem::absolute(library).string();
 

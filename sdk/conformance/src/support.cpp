@@ -3,6 +3,8 @@
 // type, content checksums, and the well-formedness rules of output packets.
 #include "internal.hpp"
 
+#include <saccade/host/io.hpp>
+
 #include <cmath>
 #include <cstring>
 
@@ -177,9 +179,26 @@ std::vector<const saccade_port_desc_t*> ports_of(const saccade_node_descriptor_t
   return v;
 }
 
+namespace {
+std::vector<std::pair<std::string, std::string>>& given_inputs() {
+  static std::vector<std::pair<std::string, std::string>> inputs;
+  return inputs;
+}
+const std::string* given_file(const char* port_name) {
+  for (const auto& [port, file] : given_inputs())
+    if (port_name && port == port_name) return &file;
+  return nullptr;
+}
+}  // namespace
+
+void set_given_inputs(const std::vector<std::pair<std::string, std::string>>& inputs) {
+  given_inputs() = inputs;
+}
+bool input_given(const char* port_name) { return given_file(port_name) != nullptr; }
+
 std::string unsupported_inputs(const saccade_node_descriptor_t& d) {
   for (const auto* p : ports_of(d, SACCADE_PORT_INPUT))
-    if (!is_core_type(p->type))
+    if (!input_given(p->name) && !is_core_type(p->type))
       return std::string("input '") + p->name + "' has type " + (p->type ? p->type : "(null)") +
              ", which the validator cannot synthesize";
   return "";
@@ -260,7 +279,19 @@ std::vector<std::vector<PacketRef>> make_inputs(host::PacketFactory& f,
   auto ports = ports_of(d, SACCADE_PORT_INPUT);
   for (size_t i = 0; i < ports.size(); ++i) {
     in.emplace_back();
-    auto p = make_packet(f, *ports[i], i, shape, frame);
+    PacketRef p;
+    if (const std::string* file = given_file(ports[i]->name)) {
+      // A fresh read per call: the node may have retained the previous one.
+      try {
+        p = host::read_packet(f, 0xC0F0000000000000ull + 0x600 + i, *ports[i], *file);
+      } catch (const std::exception& e) {
+        throw CheckFailure(std::string("--input ") + ports[i]->name + "=" + *file + ": " +
+                           e.what());
+      }
+      p->timestamp_ns = int64_t(frame) * 33333333 + 1000;
+    } else {
+      p = make_packet(f, *ports[i], i, shape, frame);
+    }
     if (p) in.back().push_back(std::move(p));
   }
   return in;

@@ -30,6 +30,11 @@ struct Options {
   // defaults: for nodes that cannot be created without them (a rule base, a model). Only with
   // `node`; a value the host refuses fails the checks that create instances, naming it.
   std::vector<std::pair<std::string, std::string>> params;
+  // Input files (port name, path) read for those ports, with the host's file codecs, instead of
+  // the packets the validator would synthesize: for inputs it cannot make up (a camera geometry
+  // vector, a model's feature layout). Only with `node`; every call gets a fresh read of the
+  // file, with the call's timestamp. The checks that vary input sizes skip such ports.
+  std::vector<std::pair<std::string, std::string>> inputs;
 };
 
 // Names of every check, in the order they run, with a one-line description.
