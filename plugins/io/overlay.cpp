@@ -44,7 +44,9 @@
 // apart, whichever is larger, plus 2 px. The rows' block starts thickness + 2 px right of the
 // box, or as far left of it when it does not fit on the right, or is moved into the image when
 // it fits neither side; its top is the box's top, moved into the image if the block would
-// cross the top or bottom edge.
+// cross the top or bottom edge. Blocks of earlier objects are not overdrawn: where both sides
+// would cover one, the block moves down, just below the blocks it would cover, as long as it
+// stays in the image (else it keeps its place).
 // The heat map: the map's finite values are scaled linearly so that its minimum is 0 and its
 // maximum 255 (a constant map gives 0; NaN counts as the minimum), resized bilinearly to the
 // image if its size differs, colored with the map's 256-entry table, then blended. Boxes are drawn from (x, y) to
@@ -244,6 +246,7 @@ class Overlay : public Node {
     text_.reserve(96);
     bar_texts_.resize(bar_names_.size());
     for (auto& t : bar_texts_) t.reserve(96);
+    placed_blocks_.reserve(64);
     bar_values_.resize(bar_names_.size());
     const auto cc = p.get_list("caption_color"), ac = p.get_list("alert_color");
     caption_color_ = cv::Scalar(cc[0], cc[1], cc[2]);
@@ -315,6 +318,7 @@ class Overlay : public Node {
   }
 
   void draw_objects(const saccade_objects_t& objects, cv::Mat& dst) {
+    placed_blocks_.clear();
     const auto* base = reinterpret_cast<const uint8_t*>(objects.items);
     for (uint32_t k = 0; k < objects.count && base; ++k) {
       const auto& o =
@@ -377,10 +381,30 @@ class Overlay : public Node {
     const int block_w = bar_length_ + 3 + text_width, block_h = int(present) * row;
     const int right = p1.x + gap, left = p0.x - gap - block_w;
     const auto fits = [&](int at) { return at >= 0 && at + block_w <= dst.cols; };
-    const int x = fits(right)  ? right
-                  : fits(left) ? left
-                               : std::clamp(right, 0, std::max(0, dst.cols - block_w));
+    int x = fits(right)  ? right
+            : fits(left) ? left
+                         : std::clamp(right, 0, std::max(0, dst.cols - block_w));
     int y = std::clamp(p0.y, 0, std::max(0, dst.rows - block_h));
+    // Away from the blocks already drawn: the other side, else lower down.
+    const auto covers = [&](int at_x, int at_y) {
+      const cv::Rect r(at_x, at_y, block_w, block_h);
+      int below = -1;
+      for (const cv::Rect& b : placed_blocks_)
+        if ((r & b).area() > 0) below = std::max(below, b.y + b.height);
+      return below;  // -1: covers none; else the lowest bottom edge of those it covers
+    };
+    if (covers(x, y) >= 0) {
+      if (x == right && fits(left) && covers(left, y) < 0) {
+        x = left;
+      } else {
+        int lower = y;
+        for (int below = covers(x, lower); below >= 0 && lower + block_h <= dst.rows;
+             below = covers(x, lower))
+          lower = below;
+        if (lower + block_h <= dst.rows) y = lower;
+      }
+    }
+    placed_blocks_.emplace_back(x, y, block_w, block_h);
     for (size_t b = 0; b < bar_names_.size(); ++b) {
       if (bar_texts_[b].empty()) continue;
       const double f = std::clamp((bar_values_[b] - bar_lo_) / (bar_hi_ - bar_lo_), 0.0, 1.0);
@@ -506,6 +530,7 @@ class Overlay : public Node {
   cv::Scalar bar_rest_color_;
   std::vector<std::string> bar_texts_;  // this object's "name value", empty = no bar
   std::vector<double> bar_values_;
+  std::vector<cv::Rect> placed_blocks_;  // this frame's bar blocks so far
   int colormap_;
   cv::Scalar color_;
   std::array<cv::Vec3b, 256> palette_;  // color of each heat level

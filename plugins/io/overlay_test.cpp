@@ -339,6 +339,39 @@ TEST_CASE("overlay: bars go left of a box at the right edge and stay inside the 
   CHECK(inside.at<cv::Vec3b>(y_in, x_in + 20) == kBarDarkRed);
 }
 
+TEST_CASE("overlay: a block that would cover an earlier object's goes to the other side or below") {
+  Harness h;
+  int baseline = 0;
+  const cv::Size text =
+      cv::getTextSize("attention 0.50", cv::FONT_HERSHEY_SIMPLEX, 0.5, 1, &baseline);
+  const int block_w = 40 + 3 + text.width;
+  const int row = std::max(4, text.height) + 2;
+  const cv::Mat gray(120, 2 * block_w + 40, CV_8UC3, cv::Scalar(50, 50, 50));
+  // A: box (10, 10) 20 x 20, its block right of it at x = 32, rows 10 .. 10 + row - 1.
+  // B: box at the right edge, so its block goes left, to x_b, which overlaps A's block: it
+  // moves down to start where A's ends.
+  const int bx = gray.cols - 25;
+  const int x_b = bx - 3 - block_w;
+  REQUIRE(x_b < 32 + block_w);  // the two blocks would overlap side by side
+  const cv::Mat both = render_overlay(
+      h, kBarsOnly, gray,
+      {{1, "", {10, 10, 20, 20}, NAN, {{"attention", 0.5f}}},
+       {2, "", {float(bx), 12, 20, 20}, NAN, {{"attention", 1.0f}}}});
+  const std::vector<int> rows_a = color_rows_in_column(both, 33, kBarRed);
+  REQUIRE(rows_a.size() == 4);
+  CHECK(rows_a.front() == 10 + (row - 4) / 2);
+  // B's bar is full (40 px); its column x_b + 30 lies right of A's block.
+  const std::vector<int> rows_b = color_rows_in_column(both, x_b + 30, kBarRed);
+  REQUIRE(rows_b.size() == 4);
+  CHECK(rows_b.front() == 10 + row + (row - 4) / 2);  // just below A's block
+  // Alone, B's block starts at its box's top.
+  const cv::Mat alone =
+      render_overlay(h, kBarsOnly, gray, {{2, "", {float(bx), 12, 20, 20}, NAN, {{"attention", 1.0f}}}});
+  const std::vector<int> rows_alone = color_rows_in_column(alone, x_b + 30, kBarRed);
+  REQUIRE(rows_alone.size() == 4);
+  CHECK(rows_alone.front() == 12 + (row - 4) / 2);
+}
+
 TEST_CASE("overlay: ids: true writes '#id' before the label; the default writes the label only") {
   Harness h;
   const cv::Mat black(60, 120, CV_8UC3, cv::Scalar(0, 0, 0));
