@@ -515,8 +515,13 @@ class Overlay : public Node {
     text_.assign(buffer);  // reuses the reserved capacity
     const int y = corner.y - thickness_ - 2 >= 10 ? corner.y - thickness_ - 2
                                                  : corner.y + thickness_ + 12;
-    cv::putText(dst, text_, cv::Point(corner.x, y), cv::FONT_HERSHEY_SIMPLEX, font_scale_,
-                color_, 1, cv::LINE_8);
+    // Moved left, as far as needed, to end inside the image: a box at the right edge keeps a
+    // whole label.
+    int baseline = 0;
+    const int width = cv::getTextSize(text_, cv::FONT_HERSHEY_SIMPLEX, font_scale_, 1, &baseline).width;
+    const int x = std::max(0, std::min(corner.x, dst.cols - width));
+    cv::putText(dst, text_, cv::Point(x, y), cv::FONT_HERSHEY_SIMPLEX, font_scale_, color_, 1,
+                cv::LINE_8);
   }
 
   double alpha_;

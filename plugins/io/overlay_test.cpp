@@ -374,7 +374,7 @@ TEST_CASE("overlay: a block that would cover an earlier object's goes to the oth
 
 TEST_CASE("overlay: ids: true writes '#id' before the label; the default writes the label only") {
   Harness h;
-  const cv::Mat black(60, 120, CV_8UC3, cv::Scalar(0, 0, 0));
+  const cv::Mat black(60, 160, CV_8UC3, cv::Scalar(0, 0, 0));  // wide enough for every label
   const OverlayObject person{7, "person", {10, 30, 40, 20}, 0.9f, {{"attention", 0.5f}}};
   const auto expected_with = [&](const std::string& text) {
     cv::Mat e = black.clone();
@@ -404,6 +404,20 @@ TEST_CASE("overlay: ids: true writes '#id' before the label; the default writes 
   untracked.id = -1;
   CHECK(same(render_overlay(h, {{"ids", "true"}}, black, {untracked}),
              expected_with("person 0.90")));
+
+  // A box at the right edge: the label ends at the image's edge instead of running past it.
+  OverlayObject edge = person;
+  edge.box[0] = float(black.cols - 20);
+  edge.box[2] = 20;
+  int baseline = 0;
+  const int width = cv::getTextSize("person 0.90", cv::FONT_HERSHEY_SIMPLEX, 0.5, 1, &baseline).width;
+  cv::Mat e = black.clone();
+  cv::rectangle(e, {black.cols - 20, 30}, {black.cols - 1, 49}, cv::Scalar(0, 255, 0), 2,
+                cv::LINE_8);
+  cv::putText(e, "person 0.90", {black.cols - width, 30 - 2 - 2}, cv::FONT_HERSHEY_SIMPLEX, 0.5,
+              cv::Scalar(0, 255, 0), 1, cv::LINE_8);
+  REQUIRE(black.cols - width < black.cols - 20);
+  CHECK(same(render_overlay(h, {}, black, {edge}), e));
 }
 
 TEST_CASE("overlay: bad bars and bar_range params are refused at create, naming them") {
