@@ -89,15 +89,22 @@ void run_validate(const ValidateOptions& o) {
     const saccade_node_descriptor_t& d = *resolved.nodes.front()->descriptor;
     for (const auto& [port, file] : options.inputs) {
       const saccade_port_desc_t* input = nullptr;
-      std::string names;
+      std::string names, closest;
+      size_t closest_distance = std::max<size_t>(2, port.size() / 3) + 1;
       for (uint32_t i = 0; i < d.port_count; ++i) {
         if (d.ports[i]->direction != SACCADE_PORT_INPUT) continue;
         names += std::string(names.empty() ? "" : ", ") + d.ports[i]->name;
         if (port == d.ports[i]->name) input = d.ports[i];
+        if (const size_t distance = host::edit_distance(port, d.ports[i]->name);
+            distance < closest_distance) {
+          closest_distance = distance;
+          closest = d.ports[i]->name;
+        }
       }
       if (!input)
         throw Error("validate: --input " + port + "=" + file + ": " + o.target + " has no input '" +
-                    port + "' (its inputs: " + (names.empty() ? "none" : names) + ")");
+                    port + "'" + (closest.empty() ? "" : " (did you mean '" + closest + "'?)") +
+                    "; its inputs: " + (names.empty() ? "none" : names));
       try {
         host::PacketFactory packets;
         host::read_packet(packets, 1, *input, file);

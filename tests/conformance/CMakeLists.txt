@@ -76,7 +76,7 @@ if(TARGET saccade_people)
            COMMAND saccade validate saccade.people.plan_view
                    --input camra=${_inputs}/camera_320x240.json)
   set_tests_properties(validate.input_unknown_port PROPERTIES
-                       PASS_REGULAR_EXPRESSION "has no input 'camra' \\(its inputs: points, camera\\)"
+                       PASS_REGULAR_EXPRESSION "has no input 'camra' \\(did you mean 'camera'\\?\\); its inputs: points, camera"
                        FAIL_REGULAR_EXPRESSION "passed  ")
 endif()
 
