@@ -207,6 +207,14 @@ const std::map<std::string, std::string> kBarsOnly = {
     {"bars", "attention"},    {"bar_length", "40"}, {"bar_height", "4"}};
 const cv::Vec3b kBarRed(0, 0, 255), kBarDarkRed(0, 0, 64), kBarGray(50, 50, 50);
 
+// Width and row height of the bar block of one "attention 0.50" bar with kBarsOnly's params.
+std::pair<int, int> attention_block() {
+  int baseline = 0;
+  const cv::Size text =
+      cv::getTextSize("attention 0.50", cv::FONT_HERSHEY_SIMPLEX, 0.5, 1, &baseline);
+  return {40 + 3 + text.width, std::max(4, text.height) + 2};
+}
+
 // One object, box (10, 10) to (29, 29), with attribute `attention` = `value`.
 std::vector<OverlayObject> attention_at(float value) {
   return {{1, "", {10, 10, 20, 20}, NAN, {{"attention", value}}}};
@@ -308,11 +316,7 @@ TEST_CASE("overlay: an absent or NaN attribute gets no bar and the next bar move
 
 TEST_CASE("overlay: bars go left of a box at the right edge and stay inside the image") {
   Harness h;
-  int baseline = 0;
-  const cv::Size text =
-      cv::getTextSize("attention 0.50", cv::FONT_HERSHEY_SIMPLEX, 0.5, 1, &baseline);
-  const int block_w = 40 + 3 + text.width;
-  const int row = std::max(4, text.height) + 2;
+  const auto [block_w, row] = attention_block();
   const cv::Mat gray(80, 300, CV_8UC3, cv::Scalar(50, 50, 50));
   // Box 240..279: no room on the right; the block ends thickness + 2 px left of the box.
   const cv::Mat left =
@@ -341,11 +345,7 @@ TEST_CASE("overlay: bars go left of a box at the right edge and stay inside the 
 
 TEST_CASE("overlay: a block that would cover an earlier object's goes to the other side or below") {
   Harness h;
-  int baseline = 0;
-  const cv::Size text =
-      cv::getTextSize("attention 0.50", cv::FONT_HERSHEY_SIMPLEX, 0.5, 1, &baseline);
-  const int block_w = 40 + 3 + text.width;
-  const int row = std::max(4, text.height) + 2;
+  const auto [block_w, row] = attention_block();
   const cv::Mat gray(120, 2 * block_w + 40, CV_8UC3, cv::Scalar(50, 50, 50));
   // A: box (10, 10) 20 x 20, its block right of it at x = 32, rows 10 .. 10 + row - 1.
   // B: box at the right edge, so its block goes left, to x_b, which overlaps A's block: it
