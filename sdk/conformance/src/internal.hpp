@@ -59,7 +59,6 @@ struct Context {
   int node_index = -1;  // -1 for library checks
   std::string node_id;
   std::vector<std::pair<std::string, std::string>> params;  // Options::params, for this node
-  std::vector<std::pair<std::string, std::string>> inputs;  // Options::inputs, for this node
 
   // Loaded on demand.
   RawLibrary* raw();
@@ -144,8 +143,8 @@ struct Shape {
   uint32_t audio_channels = 1;
 };
 
-// Input files the user gave (Options::inputs) for the node the checks run on. Set once per
-// check process, before the check (run_check_here); make_inputs reads these ports from them.
+// Input files the user gave (Options::inputs) for the node the checks run on. Set in each
+// check's child process before the check runs; make_inputs reads these ports from them.
 void set_given_inputs(const std::vector<std::pair<std::string, std::string>>& inputs);
 // Whether the user gave a file for this input port.
 bool input_given(const char* port_name);

@@ -410,7 +410,6 @@ CheckResult run_one(const CheckDef& def, const std::string& path, int index,
         ctx.node_id = id;
         if (index >= 0) {
           ctx.params = options.params;
-          ctx.inputs = options.inputs;
           set_given_inputs(options.inputs);
         }
         return verdict_json(run_check_here(def, ctx));

@@ -33,7 +33,8 @@ struct Options {
   // Input files (port name, path) read for those ports, with the host's file codecs, instead of
   // the packets the validator would synthesize: for inputs it cannot make up (a camera geometry
   // vector, a model's feature layout). Only with `node`; every call gets a fresh read of the
-  // file, with the call's timestamp. The checks that vary input sizes skip such ports.
+  // file, with the call's timestamp. The other ports stay synthesized, and the checks that vary
+  // input sizes vary only those.
   std::vector<std::pair<std::string, std::string>> inputs;
 };
 
