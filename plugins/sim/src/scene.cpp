@@ -426,10 +426,29 @@ class Reader {
     return v;
   }
 
+  // `idle: true` (the default rates), `false`, or a map of rates per second.
+  Idle idle(const YAML::Node& n, const std::string& what) const {
+    Idle idle;
+    if (n.IsScalar()) {
+      idle.enabled = boolean(n, what);
+      return idle;
+    }
+    if (!n.IsMap())
+      fail(n, what + ": expected true, false or a map {gestures, fidgets, glances, shifts}, got " +
+                  type_name(n));
+    keys(n, what, {"gestures", "fidgets", "glances", "shifts"});
+    idle.enabled = true;
+    if (n["gestures"]) idle.gestures = number(n["gestures"], what + ".gestures", 0.0, 4.0);
+    if (n["fidgets"]) idle.fidgets = number(n["fidgets"], what + ".fidgets", 0.0, 4.0);
+    if (n["glances"]) idle.glances = number(n["glances"], what + ".glances", 0.0, 4.0);
+    if (n["shifts"]) idle.shifts = number(n["shifts"], what + ".shifts", 0.0, 4.0);
+    return idle;
+  }
+
   Person person(const YAML::Node& n, const std::string& what) const {
     keys(n, what,
          {"id", "height", "shoulder_width", "body_depth", "head_width", "head_height", "skin",
-          "hair", "shirt", "trousers", "path", "head", "voice", "speech"});
+          "hair", "shirt", "trousers", "path", "head", "voice", "speech", "idle"});
     Person p;
     if (n["id"]) p.id = text(n["id"], what + ".id");
     if (n["height"]) p.height = number(n["height"], what + ".height", 0.5, 2.5);
@@ -490,6 +509,7 @@ class Reader {
       }
     }
     if (n["voice"]) p.voice = voice(n["voice"], what + ".voice");
+    if (n["idle"]) p.idle = idle(n["idle"], what + ".idle");
     if (const YAML::Node speech = n["speech"]) {
       if (!speech.IsSequence())
         fail(speech, what + ".speech: expected a list of {start, end, text | wav, gap}");

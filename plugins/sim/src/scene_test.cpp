@@ -136,6 +136,15 @@ TEST_CASE("scene errors name the file, line and column of the mistake") {
       // A scalar where a map belongs.
       {kRobot + "people:\n  - 5\n",
        "s.yaml:4:5: ", "people[0]: expected a map with keys from id, height"},
+      // Idle behaviour: a rate out of range, a misspelt rate, neither a flag nor a map.
+      {kRobot + "people:\n  - path: [{t: 0, at: [0, 0]}]\n    idle: {glances: 9}\n",
+       "s.yaml:5:21: ", "idle.glances must be in [0, 4], got 9"},
+      {kRobot + "people:\n  - path: [{t: 0, at: [0, 0]}]\n    idle: {gesture: 1}\n",
+       "s.yaml:5:12: ", "unknown key 'gesture' (did you mean 'gestures'?)"},
+      {kRobot + "people:\n  - path: [{t: 0, at: [0, 0]}]\n    idle: [1]\n",
+       "s.yaml:5:11: ", "idle: expected true, false or a map {gestures, fidgets, glances, shifts}"},
+      {kRobot + "people:\n  - path: [{t: 0, at: [0, 0]}]\n    idle: yes\n",
+       "s.yaml:5:11: ", "idle: expected true or false, got 'yes'"},
       // YAML syntax error.
       {kRobot + "rooms: [\n", "s.yaml:4:1: ", ""},
   };
@@ -176,6 +185,25 @@ TEST_CASE("angles in degrees become radians; hex colors are sRGB made linear") {
   CHECK(scene.solids[0].id == "box1");
   CHECK(scene.solids[2].id == "box3");
   CHECK(scene.name == "s");
+}
+
+TEST_CASE("idle behaviour: true gives the default rates, a map sets some, absent is off") {
+  const auto scene = sim::parse_scene(kRobot +
+                                          "people:\n"
+                                          "  - {path: [{t: 0, at: [0, 0]}]}\n"
+                                          "  - {path: [{t: 0, at: [1, 0]}], idle: true}\n"
+                                          "  - {path: [{t: 0, at: [2, 0]}], idle: {glances: 1.5}}\n"
+                                          "  - {path: [{t: 0, at: [3, 0]}], idle: false}\n",
+                                      "s.yaml", ".");
+  REQUIRE(scene.people.size() == 4);
+  const sim::Idle defaults;
+  CHECK_FALSE(scene.people[0].idle.enabled);
+  CHECK(scene.people[1].idle.enabled);
+  CHECK(scene.people[1].idle.gestures == defaults.gestures);
+  CHECK(scene.people[2].idle.enabled);
+  CHECK(scene.people[2].idle.glances == 1.5);
+  CHECK(scene.people[2].idle.fidgets == defaults.fidgets);
+  CHECK_FALSE(scene.people[3].idle.enabled);
 }
 
 TEST_CASE("generated ids skip ids the file already uses") {

@@ -3,6 +3,8 @@
 // deterministic seeding of every random stream. Everything is a pure function of (scene, t).
 #include "saccade/sim/scene.hpp"
 
+#include "random.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -79,6 +81,86 @@ uint64_t splitmix64(uint64_t x) {
   return x ^ (x >> 31);
 }
 
+bool speaking_at(const Person& person, double t) {
+  for (const Utterance& u : person.speech)
+    if (t >= u.start && t < u.end) return true;
+  return false;
+}
+
+// 0 before `start`, a raised-cosine rise over `ramp`, 1 for `hold`, a fall over `ramp`.
+double bump(double t, double start, double hold, double ramp) {
+  const double x = t - start;
+  if (x <= 0.0 || x >= 2.0 * ramp + hold) return 0.0;
+  if (x < ramp) return 0.5 - 0.5 * std::cos(M_PI * x / ramp);
+  if (x <= ramp + hold) return 1.0;
+  return 0.5 + 0.5 * std::cos(M_PI * (x - ramp - hold) / ramp);
+}
+
+// The events of a Poisson process that started in [t - lookback, t]: time is cut into slots of
+// kIdleSlot seconds, and each slot holds at most one event, with probability rate × kIdleSlot,
+// drawn from its own random stream, so the events are a pure function of (seed, stream, slot)
+// and do not depend on which times were asked before. `event(start, random)` draws the rest.
+constexpr double kIdleSlot = 0.25;  // rates are capped at 1 / kIdleSlot = 4 per second
+template <typename RateAt, typename Event>
+void idle_events(uint64_t seed, const std::string& stream, double t, double lookback,
+                 RateAt rate_at, Event event) {
+  const auto first = int64_t(std::floor(std::max(0.0, t - lookback) / kIdleSlot));
+  const auto last = int64_t(std::floor(std::max(0.0, t) / kIdleSlot));
+  for (int64_t k = first; k <= last; ++k) {
+    Random random(stream_seed(seed, stream, uint64_t(k)));
+    const double start = (double(k) + random.uniform()) * kIdleSlot;
+    const double chance = random.uniform();
+    if (start > t || chance >= rate_at(start) * kIdleSlot) continue;
+    event(start, random);
+  }
+}
+
+// Gestures: one arm (or, one time in five, both) rises forward at the shoulder by 10–30° while
+// the forearm bends by 35–80°, bringing the hand in front of the body, holds, and falls back; a
+// rise takes 0.35 s (a hand at about 1 m/s, as in a speaker's gesture strokes).
+// Glances: the head turns by 6–20° in yaw and up to ±6° in pitch within 0.25 s and stays
+// 0.5–2.5 s; half as far while speaking, when people keep looking at their listener.
+// Weight shifts: the standing body moves 2–4 cm sideways over 0.8 s and stays 2–6 s.
+void apply_idle(const Scene& scene, const Person& person, double t, bool walking,
+                PersonState& s, double& head_yaw, double& head_pitch) {
+  const Idle& idle = person.idle;
+  const std::string stream = "idle/" + person.id;
+  idle_events(
+      scene.seed, stream + "/gesture", t, 2.0 * 0.35 + 1.2,
+      [&](double at) { return speaking_at(person, at) ? idle.gestures : idle.fidgets; },
+      [&](double start, Random& r) {
+        const double which = r.uniform();
+        const double raise = r.uniform(0.17, 0.52), flex = r.uniform(0.6, 1.4);
+        const double silent_hold = speaking_at(person, start) ? 0.0 : 0.6;
+        const double b = bump(t, start, r.uniform(0.2, 0.6) + silent_hold, 0.35);
+        for (int arm = 0; arm < 2; ++arm) {
+          if (which < 0.4 && arm == 1) continue;
+          if (which >= 0.4 && which < 0.8 && arm == 0) continue;
+          s.arm_raise[arm] = std::max(s.arm_raise[arm], b * raise);
+          s.forearm_flex[arm] = std::max(s.forearm_flex[arm], b * flex);
+        }
+      });
+  idle_events(
+      scene.seed, stream + "/glance", t, 2.0 * 0.25 + 2.5, [&](double) { return idle.glances; },
+      [&](double start, Random& r) {
+        const double scale = speaking_at(person, start) ? 0.5 : 1.0;
+        const double yaw = (r.uniform() < 0.5 ? -1.0 : 1.0) * r.uniform(0.10, 0.35) * scale;
+        const double pitch = r.uniform(-0.1, 0.1) * scale;
+        const double b = bump(t, start, r.uniform(0.5, 2.5), 0.25);
+        head_yaw += b * yaw;
+        head_pitch += b * pitch;
+      });
+  if (s.sitting || walking) return;
+  double shift = 0.0;
+  idle_events(
+      scene.seed, stream + "/shift", t, 2.0 * 0.8 + 6.0, [&](double) { return idle.shifts; },
+      [&](double start, Random& r) {
+        const double side = (r.uniform() < 0.5 ? -1.0 : 1.0) * r.uniform(0.02, 0.04);
+        shift += bump(t, start, r.uniform(2.0, 6.0), 0.8) * side;
+      });
+  s.position += shift * Vec3(-std::sin(s.body_yaw), std::cos(s.body_yaw), 0.0);
+}
+
 }  // namespace
 
 uint64_t stream_seed(uint64_t scene_seed, const std::string& stream, uint64_t index) {
@@ -137,6 +219,7 @@ const Room* room_at(const Scene& scene, const Vec2& xy) {
 
 PersonState person_at(const Scene& scene, const Person& person, double t) {
   PersonState s;
+  bool walking = false;
   const auto& path = person.path;
   if (!path.empty()) {
     const auto [i, f] = locate(path, t);
@@ -145,6 +228,7 @@ PersonState person_at(const Scene& scene, const Person& person, double t) {
     const Vec2 xy = a.position + f * (b.position - a.position);
     s.position = Vec3(xy.x(), xy.y(), 0.0);
     if (f > 0.0 && moves(a, b)) {
+      walking = true;
       s.body_yaw = travel_yaw(a, b);
       s.gait_swing = gait_swing(path, i, f, person.height);
     } else if (f > 0.0 && a.yaw && b.yaw) {
@@ -154,6 +238,9 @@ PersonState person_at(const Scene& scene, const Person& person, double t) {
     }
     s.sitting = a.posture == Waypoint::Posture::sitting;
   }
+  // Idle movement is drawn before the head is placed: a weight shift moves the whole body.
+  double idle_yaw = 0.0, idle_pitch = 0.0;
+  if (person.idle.enabled) apply_idle(scene, person, t, walking, s, idle_yaw, idle_pitch);
   // A seated person's crown is about 0.74 of their standing height above the floor.
   s.top = s.sitting ? 0.74 * person.height : person.height;
   const Vec3 forward(std::cos(s.body_yaw), std::sin(s.body_yaw), 0.0);
@@ -175,6 +262,8 @@ PersonState person_at(const Scene& scene, const Person& person, double t) {
     yaw = lerp_angle(ya, yb, f);
     pitch = pa + f * (pb - pa);
   }
+  yaw += idle_yaw;
+  pitch += idle_pitch;
   s.head_yaw_world = wrap_angle(yaw);
   s.head_pitch = pitch;
   s.head_rotation = (Eigen::AngleAxisd(s.head_yaw_world, Vec3::UnitZ()) *

@@ -1,4 +1,6 @@
-// Scene state at a time, against hand-computed positions, angles and poses.
+// Scene state at a time, against hand-computed positions, angles and poses; idle behaviour
+// against the occupancy of a Poisson process.
+#include "saccade/sim/render.hpp"
 #include "saccade/sim/scene.hpp"
 
 #include <doctest/doctest.h>
@@ -190,4 +192,146 @@ TEST_CASE("illumination, rooms and random streams") {
       for (uint64_t i : {0, 1, 2}) seeds.insert(sim::stream_seed(seed, name, i));
   CHECK(seeds.size() == 12);
   CHECK(sim::stream_seed(7, "a", 3) == sim::stream_seed(7, "a", 3));
+}
+
+namespace {
+
+// One person standing (or sitting) at the origin facing +x, idle at the given rates, speaking
+// for the first `speaking` seconds.
+sim::Scene idle_person(sim::Idle idle, double speaking, bool sitting = false) {
+  sim::Scene scene = one_walker();
+  scene.seed = 7;
+  sim::Person& p = scene.people[0];
+  sim::Waypoint w = at(0, 0, 0);
+  w.yaw = 0.0;
+  if (sitting) w.posture = sim::Waypoint::Posture::sitting;
+  p.path = {w};
+  p.idle = idle;
+  if (speaking > 0) {
+    sim::Utterance u;
+    u.start = 0.0;
+    u.end = speaking;
+    u.text = "hello";
+    p.speech = {u};
+  }
+  return scene;
+}
+
+}  // namespace
+
+TEST_CASE("idle behaviour is off unless asked for, and a pure function of the scene and t") {
+  sim::Idle idle;
+  sim::Scene still = idle_person(idle, 0);
+  for (double t = 0; t < 60; t += 0.1) {
+    const auto s = sim::person_at(still, still.people[0], t);
+    CHECK(s.arm_raise[0] == 0.0);
+    CHECK(s.forearm_flex[1] == 0.0);
+    CHECK(s.head_yaw_world == 0.0);
+    CHECK(s.position.norm() == 0.0);
+  }
+  idle.enabled = true;
+  sim::Scene a = idle_person(idle, 0), b = idle_person(idle, 0);
+  // Asked in another order, the same times give the same state.
+  std::vector<double> yaws;
+  for (double t = 0; t < 30; t += 0.5) yaws.push_back(sim::person_at(a, a.people[0], t).head_yaw_world);
+  int moved = 0;
+  for (int i = int(yaws.size()) - 1; i >= 0; --i) {
+    const auto s = sim::person_at(b, b.people[0], 0.5 * i);
+    CHECK(s.head_yaw_world == yaws[size_t(i)]);
+    moved += s.head_yaw_world != 0.0;
+  }
+  CHECK(moved > 0);
+  // Another seed, other movements.
+  b.seed = 8;
+  int differ = 0;
+  for (size_t i = 0; i < yaws.size(); ++i)
+    differ += sim::person_at(b, b.people[0], 0.5 * double(i)).head_yaw_world != yaws[i];
+  CHECK(differ > 0);
+}
+
+TEST_CASE("idle behaviour: events at the given rates, gestures while speaking, fidgets when silent") {
+  // An event lasting D that starts at rate λ covers a given time with probability
+  // 1 - exp(-λ E[D]) (the occupancy of an M/G/∞ queue); the slotted draw (at most one start
+  // per 0.25 s) is within 0.02 of it at these rates.
+  sim::Idle idle;
+  idle.enabled = true;
+  idle.gestures = 0.4;  // speaking: a gesture lasts 0.7 s of rise and fall + 0.2..0.6 s held
+  idle.fidgets = 0.1;   // silent: held 0.6 s longer
+  idle.glances = 0.3;   // 0.5 s of turning + 0.5..2.5 s held
+  idle.shifts = 0.0;
+  const double span = 4000.0;
+  sim::Scene scene = idle_person(idle, span);
+  const sim::Person& p = scene.people[0];
+  double speaking_arm = 0, silent_arm = 0, glancing = 0, samples = 0;
+  double max_raise = 0, max_flex = 0;
+  for (double t = 0.125; t < span; t += 0.25) {
+    const auto talk = sim::person_at(scene, p, t);
+    const auto quiet = sim::person_at(scene, p, t + span);
+    speaking_arm += talk.forearm_flex[0] > 0 || talk.forearm_flex[1] > 0;
+    silent_arm += quiet.forearm_flex[0] > 0 || quiet.forearm_flex[1] > 0;
+    glancing += quiet.head_yaw_world != 0.0;
+    for (int arm = 0; arm < 2; ++arm) {
+      max_raise = std::max(max_raise, talk.arm_raise[arm]);
+      max_flex = std::max(max_flex, talk.forearm_flex[arm]);
+    }
+    samples += 1;
+  }
+  CHECK(speaking_arm / samples == doctest::Approx(1 - std::exp(-0.4 * 1.1)).epsilon(0.03 / 0.356));
+  CHECK(silent_arm / samples == doctest::Approx(1 - std::exp(-0.1 * 1.7)).epsilon(0.03 / 0.156));
+  CHECK(glancing / samples == doctest::Approx(1 - std::exp(-0.3 * 2.0)).epsilon(0.03 / 0.451));
+  // The largest raise and bend drawn: 30° at the shoulder, 80° at the elbow.
+  CHECK(max_raise <= 0.52);
+  CHECK(max_raise > 0.45);
+  CHECK(max_flex <= 1.4);
+  CHECK(max_flex > 1.3);
+}
+
+TEST_CASE("idle weight shifts move a standing person sideways, never a seated one") {
+  sim::Idle idle;
+  idle.enabled = true;
+  idle.gestures = idle.fidgets = idle.glances = 0.0;
+  idle.shifts = 0.5;
+  sim::Scene standing = idle_person(idle, 0), sitting = idle_person(idle, 0, true);
+  double largest = 0;
+  for (double t = 0; t < 200; t += 0.1) {
+    const auto s = sim::person_at(standing, standing.people[0], t);
+    CHECK(s.position.x() == 0.0);  // facing +x: sideways is y
+    largest = std::max(largest, std::abs(s.position.y()));
+    CHECK(s.head_center.y() == doctest::Approx(s.position.y()));
+    CHECK(sim::person_at(sitting, sitting.people[0], t).position.norm() == 0.0);
+  }
+  CHECK(largest > 0.03);
+  CHECK(largest < 0.2);  // a few 2..4 cm shifts overlapping at most
+}
+
+TEST_CASE("a gesture bends the arm at the elbow and brings the hand in front of the body") {
+  sim::Idle idle;
+  idle.enabled = true;
+  idle.fidgets = 1.0;
+  idle.glances = idle.shifts = 0.0;
+  sim::Scene scene = idle_person(idle, 0);
+  scene.robot.mounts.clear();
+  const sim::Person& p = scene.people[0];
+  const size_t straight = sim::world_at(idle_person(sim::Idle{}, 0), 1.0).primitives.size();
+  double t = 0;
+  while (t < 100 && sim::person_at(scene, p, t).forearm_flex[0] < 1.0) t += 0.05;
+  REQUIRE(t < 100);
+  const auto s = sim::person_at(scene, p, t);
+  const sim::World world = sim::world_at(scene, t);
+  // The flexed left arm is an upper arm, an elbow and a forearm: two primitives more (four
+  // when the right arm gestures too).
+  const size_t flexed = (s.forearm_flex[0] > 0) + (s.forearm_flex[1] > 0);
+  CHECK(world.primitives.size() == straight + 2 * flexed);
+  // The forearm points forward and up from the elbow by raise + flex from the vertical: its
+  // far end (the hand) lies in front of the body (+x).
+  bool hand_in_front = false;
+  for (const auto& prim : world.primitives) {
+    if (prim.shape != sim::Primitive::Shape::cylinder) continue;
+    const Vec3 axis = prim.world_T_local.linear() * Vec3::UnitZ();
+    const double from_vertical = s.arm_raise[0] + s.forearm_flex[0];
+    const Vec3 forearm(std::sin(from_vertical), 0.0, -std::cos(from_vertical));
+    if (std::abs(std::abs(axis.dot(forearm)) - 1.0) < 1e-9 && prim.world_T_local.translation().y() > 0)
+      hand_in_front = prim.world_T_local.translation().x() > 0.05;
+  }
+  CHECK(hand_in_front);
 }

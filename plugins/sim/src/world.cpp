@@ -420,11 +420,25 @@ void add_person(World& world, const Person& person, int index, const PersonState
                          Eigen::AngleAxisd(-swing, Vec3::UnitY()).toRotationMatrix()),
         Vec3(radius, radius, 0.5 * length), material, body);
   };
-  // Arms (shirt), hanging at the sides, swinging against the legs when walking.
+  // Arms (shirt), hanging at the sides, swinging against the legs when walking; an idle
+  // gesture raises the upper arm and bends the forearm up at the elbow (0.55 of the arm down).
   const double arm_top = shoulder_z - 0.02, arm_bottom = std::max(0.1, hip_z - 0.1 * person.height);
-  for (double side : {1.0, -1.0})
-    add_limb(Vec3(0, side * (half_w - arm_r), arm_top), arm_top - arm_bottom, arm_r,
-             -0.7 * side * ps.gait_swing, &person.shirt);
+  const double arm_length = arm_top - arm_bottom;
+  for (int arm = 0; arm < 2; ++arm) {
+    const double side = arm == 0 ? 1.0 : -1.0;
+    const Vec3 shoulder(0, side * (half_w - arm_r), arm_top);
+    const double swing = -0.7 * side * ps.gait_swing + ps.arm_raise[arm];
+    if (ps.forearm_flex[arm] == 0.0) {
+      add_limb(shoulder, arm_length, arm_r, swing, &person.shirt);
+      continue;
+    }
+    const double upper = 0.55 * arm_length;
+    add_limb(shoulder, upper, arm_r, swing, &person.shirt);
+    const Vec3 elbow = shoulder + upper * Vec3(std::sin(swing), 0.0, -std::cos(swing));
+    add(Primitive::Shape::ellipsoid, body_pose * pose(elbow), Vec3(arm_r, arm_r, arm_r),
+        &person.shirt, body);  // closes the bend's outer side
+    add_limb(elbow, arm_length - upper, arm_r, swing + ps.forearm_flex[arm], &person.shirt);
+  }
   // Legs (trousers).
   if (!ps.sitting) {
     // A swung leg is lengthened to still reach the floor (the stance of a stride).

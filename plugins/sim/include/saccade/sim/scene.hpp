@@ -100,6 +100,17 @@ struct Voice {
   double level_db = 60.0;           // sound pressure level at 1 m, dB SPL (speech ≈ 60)
 };
 
+// Unscripted movement on top of the scripted keys: arm gestures, glances and weight shifts
+// that start at random times drawn from the scene's seed (docs/scenes.md, "Idle behaviour").
+// Off by default, so a scripted scene renders exactly as written.
+struct Idle {
+  bool enabled = false;
+  double gestures = 0.8;  // arm gestures started per second while speaking, 0..4
+  double fidgets = 0.1;   // arm movements started per second while silent, 0..4
+  double glances = 0.3;   // head reorientations per second, 0..4
+  double shifts = 0.1;    // weight shifts per second while standing still, 0..4
+};
+
 struct Person {
   std::string id;      // unique in the scene
   double height = 1.75;        // standing, top of head, metres
@@ -115,6 +126,7 @@ struct Person {
   std::vector<HeadKey> head;         // may be empty: head straight ahead
   Voice voice;
   std::vector<Utterance> speech;     // speaking intervals
+  Idle idle;
 };
 
 // Boxes and cylinders standing on (or above) the floor; yaw about the vertical axis.
@@ -221,6 +233,10 @@ struct PersonState {
   // Walking: the legs' swing from the vertical (rad, + = left leg forward, right leg back; the
   // arms swing the other way), a sine of the distance walked; 0 when standing or sitting.
   double gait_swing = 0.0;
+  // Idle behaviour (Person::idle), per arm ([0] left, [1] right): the upper arm's forward
+  // raise beyond the gait swing and the forearm's flexion at the elbow (rad); 0 hangs straight.
+  double arm_raise[2] = {0.0, 0.0};
+  double forearm_flex[2] = {0.0, 0.0};
 };
 
 PersonState person_at(const Scene& scene, const Person& person, double t);
