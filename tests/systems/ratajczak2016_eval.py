@@ -226,10 +226,16 @@ def read_jsonl(path, port):
 
 
 def scene_seed(scene):
-    data = yaml.safe_load((SCENE_DIR / f"{scene}.yaml").read_text())
-    if "seed" not in data:
-        fail(f"{SCENE_DIR / scene}.yaml: give the scene a seed of its own")
-    return int(data["seed"])
+    """The scene file's seed, else its base's (the simulator's rule for scalars)."""
+    path = SCENE_DIR / f"{scene}.yaml"
+    for _ in range(16):
+        data = yaml.safe_load(path.read_text()) or {}
+        if "seed" in data:
+            return int(data["seed"])
+        if "base" not in data:
+            break
+        path = (path.parent / data["base"]).resolve()
+    fail(f"{SCENE_DIR / scene}.yaml: give the scene (or its base) a seed of its own")
 
 
 def aggregate(frames):
@@ -504,21 +510,33 @@ def table_markdown(results, detections, frames, seeds_of, quick):
               "with / without a person in view:", "",
               "| Scene | decision yes | decision no | person in view | fine motion | sound | "
               "present |", "| --- | --- | --- | --- | --- | --- | --- |"]
-    for scene, _ in SCENES:
-        cells = []
-        for kind in ("yes", "no"):
-            r = aggregate(frames[("full", kind, scene)])
-            cells.append(" / ".join(pct(x) for x in r["macro"]))
-        d = detections[scene]
+    def detection_row(label, d, cells, motion_note=""):
         with_person, without = d["person"], d["frames"] - d["person"]
 
         def rate(pair):
             a = f"{100 * pair[0] / with_person:.0f}" if with_person else "–"
             b = f"{100 * pair[1] / without:.0f}" if without else "–"
             return f"{a} / {b}"
-        lines.append(f"| {scene} | {cells[0]} | {cells[1]} | "
-                     f"{100 * with_person / d['frames']:.0f} % of {d['frames']} | "
-                     f"{rate(d['motion'])} | {rate(d['sound'])} | {rate(d['present'])} |")
+        return (f"| {label} | {cells[0]} | {cells[1]} | "
+                f"{100 * with_person / d['frames']:.0f} % of {d['frames']} | "
+                f"{rate(d['motion'])}{motion_note} | {rate(d['sound'])} | {rate(d['present'])} |")
+
+    total = {"frames": 0, "person": 0, "motion": [0, 0], "sound": [0, 0], "present": [0, 0]}
+    for scene, _ in SCENES:
+        cells = []
+        for kind in ("yes", "no"):
+            r = aggregate(frames[("full", kind, scene)])
+            cells.append(" / ".join(pct(x) for x in r["macro"]))
+        d = detections[scene]
+        lines.append(detection_row(scene, d, cells))
+        for key in total:
+            total[key] = ([a + b for a, b in zip(total[key], d[key])] if isinstance(d[key], list)
+                          else total[key] + d[key])
+    # The paper's Table I (34 videos): fine motion TP 80 %, FN 5.8 %, FP 2.7 %, TN 11.5 % of
+    # all frames, i.e. detected in 93 % of the frames with a person and 19 % of those without.
+    cells = [" / ".join(pct(x) for x in results[(ACCEPTANCE_ROW, kind)]["macro"])
+             for kind in ("yes", "no")]
+    lines.append(detection_row("all scenes", total, cells, " (paper's Table I: 93 / 19)"))
     return lines
 
 

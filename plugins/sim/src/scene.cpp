@@ -676,6 +676,11 @@ class Reader {
       draft.people.push_back(
           {person(n, what), location(file_, n["id"] ? n["id"].Mark() : n.Mark())});
     });
+    // After the people of this file and its bases are read: it replaces each one's own.
+    if (const YAML::Node idle_all = root["people_idle"]) {
+      const Idle every = idle(idle_all, "people_idle");
+      for (auto& placed : draft.people) placed.person.idle = every;
+    }
     list("sounds", [&](const YAML::Node& n, const std::string& what) {
       draft.sounds.push_back(
           {sound(n, what), location(file_, n["id"] ? n["id"].Mark() : n.Mark())});
@@ -693,7 +698,8 @@ class Reader {
 
 const std::vector<std::string> kTopKeys = {
     "name",      "seed",   "duration", "base",     "replace_furniture", "rooms",
-    "furniture", "people", "sounds",   "lighting", "room_noise_db",     "robot"};
+    "furniture", "people", "sounds",   "lighting", "room_noise_db",     "robot",
+    "people_idle"};
 
 YAML::Node parse_yaml(const std::string& yaml, const std::string& file) {
   try {

@@ -206,6 +206,22 @@ TEST_CASE("idle behaviour: true gives the default rates, a map sets some, absent
   CHECK_FALSE(scene.people[3].idle.enabled);
 }
 
+TEST_CASE("people_idle sets every person's idle behaviour, the base's people included") {
+  const fs::path dir = scratch("people_idle");
+  write(dir / "base.yaml", kRobot + "people:\n  - {id: a, path: [{t: 0, at: [0, 0]}], idle: true}\n");
+  write(dir / "variant.yaml", "base: base.yaml\npeople_idle: {fidgets: 2}\n"
+                              "people:\n  - {id: b, path: [{t: 0, at: [1, 0]}]}\n");
+  const auto scene = sim::load_scene((dir / "variant.yaml").string());
+  REQUIRE(scene.people.size() == 2);
+  for (const auto& p : scene.people) {
+    CHECK(p.idle.enabled);
+    CHECK(p.idle.fidgets == 2.0);
+    CHECK(p.idle.glances == sim::Idle{}.glances);
+  }
+  write(dir / "still.yaml", "base: base.yaml\npeople_idle: false\n");
+  CHECK_FALSE(sim::load_scene((dir / "still.yaml").string()).people[0].idle.enabled);
+}
+
 TEST_CASE("generated ids skip ids the file already uses") {
   const auto scene = sim::parse_scene(kRobot +
                                           "furniture:\n"

@@ -1,5 +1,6 @@
 # Table II evaluation, room A: a person comes from the far corner (3.7 m, in view) toward the
 # robot, stops 1.4 m in front of it and talks to it, then steps aside to the left out of view.
+# Idle behaviour on (docs/scenes.md): the default gestures, fidgets, glances and weight shifts.
 name: approach_talk
 base: room_a.yaml
 seed: 108
@@ -7,6 +8,7 @@ duration: 13
 
 people:
   - id: visitor
+    idle: true
     height: 1.68
     hair: "#0e0e10"
     shirt: {color: "#e07b39", texture: {kind: noise, color2: "#a04a18", scale: 0.03, contrast: 0.4}}

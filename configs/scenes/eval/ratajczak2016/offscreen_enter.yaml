@@ -1,6 +1,7 @@
 # Table II evaluation, room B: a person talks to the robot from outside the camera's view
 # (58 degrees to its left, 2.2 m away), then walks into view, stops 2.3 m in front of it facing
 # it and talks again. The first utterance is heard but not seen.
+# Idle behaviour on (docs/scenes.md): the default gestures, fidgets, glances and weight shifts.
 name: offscreen_enter
 base: room_b.yaml
 seed: 104
@@ -8,6 +9,7 @@ duration: 14
 
 people:
   - id: speaker
+    idle: true
     height: 1.82
     shoulder_width: 0.5
     hair: "#c9a66b"

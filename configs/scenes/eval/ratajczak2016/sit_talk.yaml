@@ -1,6 +1,7 @@
 # Table II evaluation, room B: one person sits in the armchair 2.6 m in front of the robot (a
 # little to the right) and talks to it in three utterances, turning the head between them
-# (to the robot, down to the side, back). The body does not move: only the head and the voice.
+# (to the robot, down to the side, back). Beyond that, only the default idle behaviour moves
+# the body (docs/scenes.md): gestures while talking, a rare fidget, glances.
 name: sit_talk
 base: room_b.yaml
 seed: 103
@@ -8,6 +9,7 @@ duration: 12
 
 people:
   - id: sitter
+    idle: true
     height: 1.70
     shoulder_width: 0.42
     hair: "#6b4a2b"

@@ -1,6 +1,8 @@
 # Table II evaluation, room A: one person stands 2.5 m in front of the robot, facing it, and
 # does not move or speak for the whole clip: no motion and no sound, so the decision rule
 # ("present if fine motion or sound") cannot find this person; only saliency and depth can.
+# No idle behaviour either: this person holds perfectly still on purpose (the other scenes'
+# people have it; ../ratajczak2016_active/ gives this one too).
 name: stand_still
 base: room_a.yaml
 seed: 107

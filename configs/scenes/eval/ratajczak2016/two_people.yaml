@@ -1,6 +1,7 @@
 # Table II evaluation, room B: two people. One stands 2 m ahead, a little to the left, facing
 # the robot and talking; the other walks back and forth behind, 3.7 m away, passing behind the
 # talker (occluded for a moment) and out of view to the right.
+# Idle behaviour on (docs/scenes.md): the default gestures, fidgets, glances and weight shifts.
 name: two_people
 base: room_b.yaml
 seed: 106
@@ -8,6 +9,7 @@ duration: 14
 
 people:
   - id: talker
+    idle: true
     height: 1.65
     shoulder_width: 0.40
     hair: "#8a3a1a"
@@ -26,6 +28,7 @@ people:
       - {start: 1.0, end: 5.5, text: "This is my friend, he is looking for his keys."}
       - {start: 9.5, end: 13.5, text: "Have you seen a set of keys on the table?"}
   - id: walker
+    idle: true
     height: 1.85
     hair: "#0e0e10"
     shirt: {color: "#d0413c", texture: {kind: checker, color2: "#f0e6d8", scale: 0.05, contrast: 0.5}}

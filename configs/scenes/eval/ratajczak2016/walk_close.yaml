@@ -2,6 +2,7 @@
 # left out of view, stops in view facing the robot, walks on out of view to the right and back
 # across. At this distance the person fills the image height (head and feet cut by the frame).
 # Silent.
+# Idle behaviour on (docs/scenes.md): the default gestures, fidgets, glances and weight shifts.
 name: walk_close
 base: room_a.yaml
 seed: 101
@@ -9,6 +10,7 @@ duration: 12
 
 people:
   - id: walker
+    idle: true
     height: 1.78
     shirt: {color: "#2f5fa8", texture: {kind: stripes, color2: "#e8e8e8", scale: 0.04, contrast: 0.5}}
     trousers: "#2b2b33"

@@ -1,6 +1,7 @@
 # Table II evaluation, room B: one person walks across the far end of the room, 4.5 m from the
 # robot (the whole body in view, about a sixth of the image height), turns, and walks back.
 # Silent. The camera sees the whole room width at that distance, so the person stays in view.
+# Idle behaviour on (docs/scenes.md): the default gestures, fidgets, glances and weight shifts.
 name: walk_far
 base: room_b.yaml
 seed: 102
@@ -8,6 +9,7 @@ duration: 12
 
 people:
   - id: walker
+    idle: true
     height: 1.72
     hair: "#2a1a10"
     shirt: "#c0392b"
