@@ -86,7 +86,8 @@ nodes:
     # which Hou & Zhang (and OpenCV contrib) add. It is what the paper's own first row of
     # Table II points to: saliency alone, no decision, P 22 / R 29 % there; on our evaluation
     # set 26 / 26 with the amplitude, 29 / 9 with the square (areas at >= 50 % of a squared
-    # map are a third the size). Full model, decision yes: P 0.48 -> 0.47, F 0.24 -> 0.34.
+    # map are a third the size). Full model, decision yes: P 0.48 -> 0.47, F 0.24 -> 0.34
+    # (measured before the scenes' people had idle behaviour; docs/systems.md §1).
     params: { size: 64, mean_size: 3, blur_size: 7, blur_sigma: 8, magnitude: amplitude }
   depth_bias:
     plugin: saccade.saliency.depth_bias
