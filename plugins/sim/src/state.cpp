@@ -3,8 +3,6 @@
 // deterministic seeding of every random stream. Everything is a pure function of (scene, t).
 #include "saccade/sim/scene.hpp"
 
-#include "random.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -96,6 +94,22 @@ double bump(double t, double start, double hold, double ramp) {
   return 0.5 + 0.5 * std::cos(M_PI * (x - ramp - hold) / ramp);
 }
 
+// The draws of one idle slot: splitmix64 steps from the slot's stream seed (seeding a Mersenne
+// Twister per slot, as Random does, made person_at 45 times slower: 38 µs a call).
+class SlotDraws {
+ public:
+  explicit SlotDraws(uint64_t seed) : state_(seed) {}
+  double uniform() {
+    const uint64_t bits = splitmix64(state_);
+    state_ += 0x9e3779b97f4a7c15ull;
+    return double(bits >> 11) * 0x1.0p-53;
+  }
+  double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
+
+ private:
+  uint64_t state_;
+};
+
 // The events of a Poisson process that started in [t - lookback, t]: time is cut into slots of
 // kIdleSlot seconds, and each slot holds at most one event, with probability rate × kIdleSlot,
 // drawn from its own random stream, so the events are a pure function of (seed, stream, slot)
@@ -107,7 +121,7 @@ void idle_events(uint64_t seed, const std::string& stream, double t, double look
   const auto first = int64_t(std::floor(std::max(0.0, t - lookback) / kIdleSlot));
   const auto last = int64_t(std::floor(std::max(0.0, t) / kIdleSlot));
   for (int64_t k = first; k <= last; ++k) {
-    Random random(stream_seed(seed, stream, uint64_t(k)));
+    SlotDraws random(stream_seed(seed, stream, uint64_t(k)));
     const double start = (double(k) + random.uniform()) * kIdleSlot;
     const double chance = random.uniform();
     if (start > t || chance >= rate_at(start) * kIdleSlot) continue;
@@ -128,7 +142,7 @@ void apply_idle(const Scene& scene, const Person& person, double t, bool walking
   idle_events(
       scene.seed, stream + "/gesture", t, 2.0 * 0.35 + 1.2,
       [&](double at) { return speaking_at(person, at) ? idle.gestures : idle.fidgets; },
-      [&](double start, Random& r) {
+      [&](double start, SlotDraws& r) {
         const double which = r.uniform();
         const double raise = r.uniform(0.17, 0.52), flex = r.uniform(0.6, 1.4);
         const double silent_hold = speaking_at(person, start) ? 0.0 : 0.6;
@@ -142,7 +156,7 @@ void apply_idle(const Scene& scene, const Person& person, double t, bool walking
       });
   idle_events(
       scene.seed, stream + "/glance", t, 2.0 * 0.25 + 2.5, [&](double) { return idle.glances; },
-      [&](double start, Random& r) {
+      [&](double start, SlotDraws& r) {
         const double scale = speaking_at(person, start) ? 0.5 : 1.0;
         const double yaw = (r.uniform() < 0.5 ? -1.0 : 1.0) * r.uniform(0.10, 0.35) * scale;
         const double pitch = r.uniform(-0.1, 0.1) * scale;
@@ -154,7 +168,7 @@ void apply_idle(const Scene& scene, const Person& person, double t, bool walking
   double shift = 0.0;
   idle_events(
       scene.seed, stream + "/shift", t, 2.0 * 0.8 + 6.0, [&](double) { return idle.shifts; },
-      [&](double start, Random& r) {
+      [&](double start, SlotDraws& r) {
         const double side = (r.uniform() < 0.5 ? -1.0 : 1.0) * r.uniform(0.02, 0.04);
         shift += bump(t, start, r.uniform(2.0, 6.0), 0.8) * side;
       });
