@@ -4,8 +4,9 @@
 
 The crops are the pipeline's own: each variant of the approach scene
 (configs/scenes/approach.yaml) runs through `saccade run` with the nodes of
-configs/aguirre_interest.yaml up to saccade.people.head_crop (stereo, plan view, candidates, face
-confirmation, tracking, 48x40 head crops), so the model learns the crops it will see. The label of
+configs/aguirre_interest.yaml up to saccade.people.head_crop, read from that file with their
+params (stereo, plan view, candidates, face confirmation, tracking, 48x40 head crops), so the
+model learns the crops it will see. The label of
 a crop is the simulator's truth head-pose class of the person whose projected head box overlaps
 the crop's head ellipse best (intersection over union >= 0.3; the truth port's `head_pose`, A
 below 15 degrees between the face direction and the direction to the camera, B below 40, C
@@ -46,58 +47,38 @@ SHIRT = ["#d0413c", "#2e7d4f", "#f2c230", "#6a4c93", "#3060c0", "#e07020", "#20a
 # Head offsets from the direction to the robot (yaw, pitch) in degrees: two per class.
 POSES = [(0, 0), (5, 8), (25, 0), (-28, 5), (60, 0), (-70, 10)]
 
-PIPELINE = """saccade: 1
-name: aguirre_heads_dataset
-mode: replay
-threads: 1
-nodes:
-  camera:
-    plugin: saccade.drivers.bumblebee
-    params: {{ backend: sim, scene: {scene}, resolution: 320x240, fps: {fps}, end: {end},
-              seed: {seed} }}
-  disparity:
-    plugin: saccade.stereo.disparity
-    inputs: {{ left: camera.left, right: {{ from: camera.right, sync: exact }} }}
-  points:
-    plugin: saccade.stereo.reproject
-    inputs: {{ disparity: disparity.disparity }}
-    params: {{ height: 1.2, offset: [0.1, 0] }}
-  plan:
-    plugin: saccade.people.plan_view
-    inputs: {{ points: points.points, camera: {{ from: points.camera, sync: exact }} }}
-  candidates:
-    plugin: saccade.people.candidates
-    inputs:
-      occupancy: plan.occupancy
-      height: {{ from: plan.height, sync: exact }}
-      grid: {{ from: plan.grid, sync: exact }}
-      camera: {{ from: points.camera, sync: exact }}
-  faces:
-    plugin: saccade.detect.cascade
-    inputs: {{ image: camera.left, candidates: {{ from: candidates.objects, sync: exact }} }}
-    params: {{ keep: all, margin: 0.2, min_region: 64 }}
-  tracker:
-    plugin: saccade.track.people
-    inputs:
-      detections: faces.objects
-      image: {{ from: camera.left, sync: exact }}
-  heads:
-    plugin: saccade.people.head_crop
-    inputs: {{ people: tracker.tracks, image: {{ from: camera.left, sync: exact }} }}
-    params: {{ width: {w}, height: {h} }}
-  crops:
-    plugin: saccade.io.image_writer
-    inputs: {{ image: heads.crops }}
-    params: {{ path: "crops/{{timestamp_ns}}.png" }}
-  heads_log:
-    plugin: saccade.io.jsonl_writer
-    inputs: {{ objects: heads.objects }}
-    params: {{ path: heads.jsonl }}
-  truth_log:
-    plugin: saccade.io.jsonl_writer
-    inputs: {{ text: camera.truth }}
-    params: {{ path: truth.jsonl }}
-"""
+SYSTEM_CONFIG = os.path.join(ROOT, "configs", "aguirre_interest.yaml")
+# The nodes of the system config that make the crops, taken from it with their params, so the
+# data set follows the config (a copy of them here drifted from it once).
+CROP_NODES = ["camera", "disparity", "points", "plan", "candidates", "faces", "tracker", "heads"]
+
+
+def pipeline(scene_path, fps, end, seed):
+    """The system config's nodes up to `heads`, on a variant scene, with the crop and truth
+    writers."""
+    with open(SYSTEM_CONFIG) as f:
+        system = yaml.safe_load(f)
+    missing = [n for n in CROP_NODES if n not in system["nodes"]]
+    if missing:
+        sys.exit(f"{SYSTEM_CONFIG}: no node {', '.join(missing)} (the data set needs "
+                 f"{', '.join(CROP_NODES)})")
+    nodes = {name: system["nodes"][name] for name in CROP_NODES}
+    camera = nodes["camera"].setdefault("params", {})
+    camera.update({"backend": "sim", "scene": scene_path, "fps": fps, "end": end, "seed": seed})
+    heads = nodes["heads"].setdefault("params", {})
+    if (heads.get("width"), heads.get("height")) != (CROP_W, CROP_H):
+        sys.exit(f"{SYSTEM_CONFIG}: heads crops are {heads.get('width')}x{heads.get('height')}, "
+                 f"the data set expects {CROP_W}x{CROP_H}")
+    nodes["crops"] = {"plugin": "saccade.io.image_writer", "inputs": {"image": "heads.crops"},
+                      "params": {"path": "crops/{timestamp_ns}.png"}}
+    nodes["heads_log"] = {"plugin": "saccade.io.jsonl_writer",
+                          "inputs": {"objects": "heads.objects"},
+                          "params": {"path": "heads.jsonl"}}
+    nodes["truth_log"] = {"plugin": "saccade.io.jsonl_writer", "inputs": {"text": "camera.truth"},
+                          "params": {"path": "truth.jsonl"}}
+    return {"saccade": 1, "name": "aguirre_heads_dataset", "mode": "replay", "threads": 1,
+            "nodes": nodes}
+
 
 TRAIN_CONFIG = f"""saccade: 1
 name: aguirre_head_pose_training
@@ -176,8 +157,7 @@ def main():
             yaml.safe_dump(variant_scene(v, args.period, rng), f, sort_keys=False)
         config = os.path.join(run_dir, "pipeline.yaml")
         with open(config, "w") as f:
-            f.write(PIPELINE.format(scene=scene_path, fps=args.fps, end=args.end, seed=100 + v,
-                                    w=CROP_W, h=CROP_H))
+            yaml.safe_dump(pipeline(scene_path, args.fps, args.end, 100 + v), f, sort_keys=False)
         p = subprocess.run([args.saccade, "run", config, "--out", run_dir],
                            capture_output=True, text=True)
         if p.returncode != 0:

@@ -21,7 +21,7 @@ jsonl_writer, added by a copy of the config in WORKDIR); then:
 5. the truth people in full view (visibility >= 0.8) at 1.5-4 m looking at the robot for the
    whole window are tracked in at least half of the frames after the first second;
 6. the SVM's head-pose class equals the truth's in at least 70 % of the matched person-frames
-   (the model's held-out accuracy is 0.84, docs/systems.md §2; short windows are noisier);
+   (the model's held-out accuracy is 0.90, docs/systems.md §2; short windows are noisier);
 7. aguirre_interest.avi holds every frame of the window (30 fps) at 320 x 240.
 
 usage: aguirre_interest_run_test.py SACCADE CONFIG WORKDIR [START END]
@@ -159,7 +159,7 @@ def main():
     if pose_hits:
         share = sum(pose_hits) / len(pose_hits)
         check(share >= 0.7, f"head-pose class equal to the truth's in at least 70 % of the "
-              f"matched person-frames (got {share:.2f}; held-out accuracy of the model 0.84)")
+              f"matched person-frames (got {share:.2f}; held-out accuracy of the model 0.90)")
     check(all(len(ids) == 1 for ids in id_of_person.values()),
           f"each person keeps one id {dict((k, sorted(v)) for k, v in id_of_person.items())}")
     check(all(len(p) == 1 for p in person_of_id.values()),
