@@ -71,36 +71,29 @@ if(TARGET saccade_people)
   set_tests_properties(validate.saccade_people.candidates_with_inputs PROPERTIES
                        PASS_REGULAR_EXPRESSION "passed   determinism"
                        FAIL_REGULAR_EXPRESSION "refused every synthesized input|refused the synthesized input")
-  # A port the node does not have is refused before any check runs, naming its inputs.
-  add_test(NAME validate.input_unknown_port
-           COMMAND saccade validate saccade.people.plan_view
-                   --input camra=${_inputs}/camera_320x240.json)
-  set_tests_properties(validate.input_unknown_port PROPERTIES
-                       PASS_REGULAR_EXPRESSION "has no input 'camra' \\(did you mean 'camera'\\?\\); its inputs: points, camera"
-                       FAIL_REGULAR_EXPRESSION "passed  ")
-  # The other bad --input values, each refused before any check runs with what was wrong.
-  add_test(NAME validate.input_wrong_file_type
-           COMMAND saccade validate saccade.people.plan_view
-                   --input points=${_inputs}/camera_320x240.json)
-  set_tests_properties(validate.input_wrong_file_type PROPERTIES
-                       PASS_REGULAR_EXPRESSION "--input points=.*camera_320x240.json: .*port 'points' takes saccade.points; expected a file ending in pcd"
-                       FAIL_REGULAR_EXPRESSION "passed  ")
-  add_test(NAME validate.input_missing_file
-           COMMAND saccade validate saccade.people.plan_view --input camera=no_such_camera.json)
-  set_tests_properties(validate.input_missing_file PROPERTIES
-                       PASS_REGULAR_EXPRESSION "--input camera=no_such_camera.json: no such file"
-                       FAIL_REGULAR_EXPRESSION "passed  ")
-  add_test(NAME validate.input_malformed
-           COMMAND saccade validate saccade.people.plan_view --input camera)
-  set_tests_properties(validate.input_malformed PROPERTIES
-                       PASS_REGULAR_EXPRESSION "--input 'camera': expected PORT=FILE"
-                       FAIL_REGULAR_EXPRESSION "passed  ")
-  add_test(NAME validate.input_needs_one_node
-           COMMAND saccade validate $<TARGET_FILE:saccade_people>
-                   --input camera=${_inputs}/camera_320x240.json)
-  set_tests_properties(validate.input_needs_one_node PROPERTIES
-                       PASS_REGULAR_EXPRESSION "--input feeds one node: give LIB.so:ID or the node id"
-                       FAIL_REGULAR_EXPRESSION "passed  ")
+  # Bad --input values, each refused before any check runs with what was wrong: NAME, the
+  # message (a regular expression), then the validate arguments.
+  function(saccade_validate_refused name message)
+    add_test(NAME ${name} COMMAND saccade validate ${ARGN})
+    set_tests_properties(${name} PROPERTIES PASS_REGULAR_EXPRESSION "${message}"
+                         FAIL_REGULAR_EXPRESSION "passed  ")
+  endfunction()
+  # A port the node does not have, named with its inputs.
+  saccade_validate_refused(validate.input_unknown_port
+      "has no input 'camra' \\(did you mean 'camera'\\?\\); its inputs: points, camera"
+      saccade.people.plan_view --input camra=${_inputs}/camera_320x240.json)
+  saccade_validate_refused(validate.input_wrong_file_type
+      "--input points=.*camera_320x240.json: .*port 'points' takes saccade.points; expected a file ending in pcd"
+      saccade.people.plan_view --input points=${_inputs}/camera_320x240.json)
+  saccade_validate_refused(validate.input_missing_file
+      "--input camera=no_such_camera.json: no such file"
+      saccade.people.plan_view --input camera=no_such_camera.json)
+  saccade_validate_refused(validate.input_malformed
+      "--input 'camera': expected PORT=FILE"
+      saccade.people.plan_view --input camera)
+  saccade_validate_refused(validate.input_needs_one_node
+      "--input feeds one node: give LIB.so:ID or the node id"
+      $<TARGET_FILE:saccade_people> --input camera=${_inputs}/camera_320x240.json)
 endif()
 
 # A node that cannot be created with its defaults, checked with the values it needs (--param).

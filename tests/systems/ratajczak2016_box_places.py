@@ -19,18 +19,14 @@ import tempfile
 
 import numpy as np
 
-ROOT = pathlib.Path(__file__).resolve().parents[2]
-CONFIG = ROOT / "configs" / "ratajczak2016.yaml"
-SCENES = ROOT / "configs" / "scenes" / "eval" / "ratajczak2016"
+from ratajczak2016_eval import SCENE_DIR as SCENES, SYSTEM_CONFIG as CONFIG, VARIANTS
+
 WIDTH, HEIGHT = 640, 480
-# The rows' overrides, as tests/systems/ratajczak2016_eval.py has them.
-ROWS = {
-    "Saliency": ["depth_bias.max_depth=0.001", "fused.weights=[0,0,0]", "gate.threshold=10"],
-    "+ Depth": ["fused.weights=[0,0,0]", "gate.threshold=10"],
-}
+# The two rows, with the evaluation's own overrides.
+ROWS = {"Saliency": VARIANTS["saliency"], "+ Depth": VARIANTS["depth"]}
 WITH_PEOPLE = ["walk_close", "walk_far", "sit_talk", "offscreen_enter", "two_people",
                "stand_still", "approach_talk"]
-NOT_FURNITURE = {"person", "wall", "door"}
+NOT_FURNITURE = {"wall", "door"}  # truth objects that are neither people nor furniture
 
 
 def objects_by_time(path):
@@ -78,10 +74,12 @@ def main():
                 for b in detected:
                     fill(box, b["box"])
                 for o in truth.get(t, []):
-                    if "box" in o:
-                        fill(person if o["label"] == "person" else
-                             furniture if o["label"] not in NOT_FURNITURE else
-                             np.zeros_like(box), o["box"])
+                    if "box" not in o:
+                        continue
+                    if o["label"] == "person":
+                        fill(person, o["box"])
+                    elif o["label"] not in NOT_FURNITURE:
+                        fill(furniture, o["box"])
                 furniture &= ~person
                 areas += [(box & person).sum(), (box & furniture).sum(),
                           (box & ~person & ~furniture).sum()]

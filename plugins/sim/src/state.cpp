@@ -79,11 +79,13 @@ uint64_t splitmix64(uint64_t x) {
   return x ^ (x >> 31);
 }
 
-bool speaking_at(const Person& person, double t) {
+// The utterance in progress at t, or nullptr.
+const Utterance* utterance_at(const Person& person, double t) {
   for (const Utterance& u : person.speech)
-    if (t >= u.start && t < u.end) return true;
-  return false;
+    if (t >= u.start && t < u.end) return &u;
+  return nullptr;
 }
+bool speaking_at(const Person& person, double t) { return utterance_at(person, t) != nullptr; }
 
 // 0 before `start`, a raised-cosine rise over `ramp`, 1 for `hold`, a fall over `ramp`.
 double bump(double t, double start, double hold, double ramp) {
@@ -284,12 +286,8 @@ PersonState person_at(const Scene& scene, const Person& person, double t) {
                      Eigen::AngleAxisd(s.head_pitch, Vec3::UnitY()))
                         .toRotationMatrix();
 
-  for (const Utterance& u : person.speech)
-    if (t >= u.start && t < u.end) {
-      s.speaking = true;
-      s.utterance = &u;
-      break;
-    }
+  s.utterance = utterance_at(person, t);
+  s.speaking = s.utterance != nullptr;
   return s;
 }
 
