@@ -21,7 +21,9 @@
 
 namespace saccade::fusion {
 
-enum class Normalization { max, minmax };
+// saturate: the running result of a weighted sum is clipped to [0, 1] instead of rescaled, as
+// saturating 8-bit arithmetic (cv::add on CV_8U) would; inputs are still divided by their max.
+enum class Normalization { max, minmax, saturate };
 inline const std::vector<std::string>& normalization_labels() {
   static const std::vector<std::string> labels = {"max", "minmax"};
   return labels;
@@ -87,9 +89,21 @@ inline Range copy_finite(const ImageView& in, cv::Mat& out) {
 
 // Rescales `m` in place to [0, 1], given its range. max: negative values are clipped to 0,
 // then the map is divided by its maximum (0 stays 0, the absence of information). minmax: the
-// smallest value becomes 0 and the largest 1. Returns false (and leaves all zeros) when there
-// is nothing to scale: max ≤ 0, or a flat map in minmax mode.
+// smallest value becomes 0 and the largest 1. saturate: values are clipped to [0, 1], not
+// scaled. Returns false (and leaves all zeros) when there is nothing to scale: max ≤ 0, or a
+// flat map in minmax mode.
 inline bool rescale(cv::Mat& m, Range r, Normalization mode) {
+  if (mode == Normalization::saturate) {
+    if (!(r.hi > 0)) {
+      m.setTo(0.0f);
+      return false;
+    }
+    for (int y = 0; y < m.rows; ++y) {
+      float* p = m.ptr<float>(y);
+      for (int x = 0; x < m.cols; ++x) p[x] = std::clamp(p[x], 0.0f, 1.0f);
+    }
+    return true;
+  }
   const bool by_max = mode == Normalization::max;
   const float offset = by_max ? 0.0f : r.lo;
   const float span = by_max ? r.hi : r.hi - r.lo;

@@ -19,8 +19,10 @@
 //                     weight of in_k
 //   names             string, comma-separated names of in0, in1, … for `used` (default "")
 //   combine           enum add|blend (default add), see above
-//   normalize         enum max|minmax (default max)
-//                     max: clip negatives to 0, divide by the maximum; minmax: [min, max] → [0, 1]
+//   normalize         enum max|minmax|saturate (default max)
+//                     max: clip negatives to 0, divide by the maximum; minmax: [min, max] → [0, 1];
+//                     saturate: N clips S to [0, 1] without rescaling (8-bit saturating
+//                     additions), while the maps themselves are still normalized by their maximum
 //   normalize_inputs  bool (default true): normalize each map before weighting it
 //   interpolation     enum linear|area|nearest (default linear): resizing of in0..in7
 // A packet on in_k with k ≥ the number of weights is ignored, with a warning naming the port
@@ -105,9 +107,11 @@ class WeightedSum : public Node {
                         "the elements of `used`; empty = in0, in1, ..."))
         .param(Param::Enum("combine", {"add", "blend"}, "add")
                    .doc("add: S + w·x; blend: (1 − w)·S + w·x; normalized after each step."))
-        .param(Param::Enum("normalize", normalization_labels(), "max")
+        .param(Param::Enum("normalize", {"max", "minmax", "saturate"}, "max")
                    .doc("max: clip negatives to 0 and divide by the maximum (0 stays 0); "
-                        "minmax: map [min, max] to [0, 1]."))
+                        "minmax: map [min, max] to [0, 1]; saturate: clip the sum to [0, 1] "
+                        "after each addition, without rescaling (maps still divided by their "
+                        "maximum)."))
         .param(Param::Bool("normalize_inputs", true)
                    .doc("Normalize each map before weighting it (the paper's biases are "
                         "normalized by the step that makes them)."))
@@ -121,6 +125,7 @@ class WeightedSum : public Node {
         names_(split_names(p.get_string("names"), weights_.size())),
         blend_(p.get_enum_label("combine") == "blend"),
         mode_(static_cast<Normalization>(p.get_enum("normalize"))),
+        input_mode_(mode_ == Normalization::saturate ? Normalization::max : mode_),
         normalize_inputs_(p.get_bool("normalize_inputs")),
         interpolation_(interpolation_of(p.get_enum("interpolation"))) {
     if (blend_)
@@ -139,7 +144,8 @@ class WeightedSum : public Node {
     const ImageView base = ctx.image("base");
     const cv::Size size(static_cast<int>(base.width()), static_cast<int>(base.height()));
     std::fill(used_.begin(), used_.end(), 0.0f);
-    if (prepare_input(base, size, interpolation_, normalize_inputs_, mode_, scratch_, sum_)) {
+    if (prepare_input(base, size, interpolation_, normalize_inputs_, input_mode_, scratch_,
+                      sum_)) {
       if (!normalize_inputs_) rescale(sum_, range_of(sum_), mode_);
       used_[0] = 1.0f;
     } else {
@@ -160,7 +166,8 @@ class WeightedSum : public Node {
         warned_[k] = true;
         continue;
       }
-      if (!prepare_input(view, size, interpolation_, normalize_inputs_, mode_, scratch_, term_))
+      if (!prepare_input(view, size, interpolation_, normalize_inputs_, input_mode_, scratch_,
+                         term_))
         continue;
       const float w = static_cast<float>(weights_[k]);
       rescale(sum_, add_weighted_into(sum_, blend_ ? 1.0f - w : 1.0f, term_, w), mode_);
@@ -186,6 +193,7 @@ class WeightedSum : public Node {
   std::vector<std::string> names_;
   bool blend_;
   Normalization mode_;
+  Normalization input_mode_;  // saturate clips the sum only; the maps are divided by their max
   bool normalize_inputs_;
   int interpolation_;
   std::vector<float> used_;
