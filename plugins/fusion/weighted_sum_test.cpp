@@ -29,19 +29,21 @@ TEST_CASE("weighted_sum: normalized after each addition, in port order") {
 
 TEST_CASE("weighted_sum: saturate clips the sum instead of rescaling it") {
   Harness h;
-  auto node = h.make(kWeightedSumId, {{"weights", "[0.6, 0.6]"}, {"normalize", "saturate"}});
   // Maps divided by their maximum first: base [2 1; .4 0] → [1 .5; .2 0], in1 [0 0; 0 2] →
-  // [0 0; 0 1]. + .6·[1 0; .5 1] = [1.6 .5; .5 .6] → clipped [1 .5; .5 .6];
-  // + .6·[0 0; 0 1] = [1 .5; .5 1.2] → [1 .5; .5 1].
-  auto out = h.run(*node, {h.map(weighted_m22(2, 1, 0.4f, 0)), h.map(weighted_m22(1, 0, 0.5f, 1)),
-                           h.map(weighted_m22(0, 0, 0, 2))});
-  CHECK(max_difference(mat_of(out[0]), weighted_m22(1, 0.5f, 0.5f, 1)) < 1e-6);
+  // [0 0; 0 1]; in0 = [1 0; .5 1]; weights .6 and .6.
+  auto run = [&](std::map<std::string, std::string> params) {
+    params.emplace("weights", "[0.6, 0.6]");
+    auto node = h.make(kWeightedSumId, params);
+    return mat_of(h.run(*node, {h.map(weighted_m22(2, 1, 0.4f, 0)),
+                                h.map(weighted_m22(1, 0, 0.5f, 1)),
+                                h.map(weighted_m22(0, 0, 0, 2))})[0]);
+  };
+  // [1 .5; .2 0] + .6·in0 = [1.6 .5; .5 .6] → clipped [1 .5; .5 .6]; + .6·in1 → [1 .5; .5 1.2]
+  // → [1 .5; .5 1].
+  CHECK(max_difference(run({{"normalize", "saturate"}}), weighted_m22(1, 0.5f, 0.5f, 1)) < 1e-6);
   // The default rescales after each addition: [1.6 .5; .5 .6] / 1.6 = [1 .3125; .3125 .375],
   // then + .6 on the last pixel: [1 .3125; .3125 .975].
-  auto rescaled = h.make(kWeightedSumId, {{"weights", "[0.6, 0.6]"}});
-  out = h.run(*rescaled, {h.map(weighted_m22(2, 1, 0.4f, 0)), h.map(weighted_m22(1, 0, 0.5f, 1)),
-                          h.map(weighted_m22(0, 0, 0, 2))});
-  CHECK(max_difference(mat_of(out[0]), weighted_m22(1, 0.3125f, 0.3125f, 0.975f)) < 1e-6);
+  CHECK(max_difference(run({}), weighted_m22(1, 0.3125f, 0.3125f, 0.975f)) < 1e-6);
 }
 
 TEST_CASE("weighted_sum: absent and all-zero maps are skipped, weights stay with their port") {
