@@ -13,7 +13,10 @@
 # --late 0.002 --late-ms 700 --disconnect-after 2000 --down-ms 1000.
 # A real scanner: --set laser.address=/dev/ttyUSB0 (opened at 9600 Bd, then switched to
 # laser.baud) and --set laser.tilt_address=/dev/ttyUSB1 (docs/drivers.md: wiring, permissions,
-# udev rules). The same graph with `--set laser.backend=sim --set
+# udev rules). An LMS1xx/5xx over CoLa-A instead: `--protocol cola` on the emulator and
+# `--set laser.protocol=cola --set laser.scan_frequency=50` here (a real one:
+# laser.address=tcp://SCANNER_IP:2111; an LMS1xx allows 0.5° at 25 or 50 Hz, 0.25° at 25 Hz).
+# The same graph with `--set laser.backend=sim --set
 # laser.scene=configs/scenes/office_corridor.yaml` renders the scans instead.
 saccade: 1
 name: sick_device

@@ -1,7 +1,8 @@
 // saccade.drivers.sick3d — a SICK 2D laser scanner on a tilting (nodding) mount: 181/361/721
 // points per slice over 180°, 210/420 slices over 120°, range and reflectance in one pass; one
 // packet per full scan, rendered from a scene (`sim`), read from organized PCD files (`file`),
-// or measured by a SICK LMS 2xx on a tilt axis driven through the pan-tilt protocol (`device`).
+// or measured by a SICK LMS 2xx (binary telegrams) or LMS1xx/5xx (CoLa-A) on a tilt axis driven
+// through the pan-tilt protocol (`device`).
 //
 // Ports (outputs, one packet each per scan, timestamp = the scan's start):
 //   range        GRAY32F slices × points, metres; 0 = no reading. Row r has tilt
@@ -24,21 +25,31 @@
 //                (width × height = points × slices) with fields x y z intensity, as
 //                saccade.io.pcd_writer writes them (DATA ascii or binary)
 //   truth        file: JSON lines of the truth port (jsonl_writer)
-//   address      device: the LMS 2xx: tcp://HOST:PORT (serial-to-Ethernet adapter, emulator) or a
-//                serial port (serial:/dev/ttyUSB0?baud=9600, /dev/ttyUSB0: opened at 9600 Bd)
-//   baud         device: serial session rate the scanner is switched to (9600, 19200, 38400,
-//                500000; default 38400; not on tcp, where the adapter sets the line rate)
+//   protocol     device: lms2xx (default: the LMS 2xx binary telegrams) or cola (CoLa-A, the
+//                LMS1xx/5xx over TCP, port 2111)
+//   address      device: the scanner: tcp://HOST:PORT (the LMS1xx/5xx, a serial-to-Ethernet
+//                adapter, the emulator) or a serial port (serial:/dev/ttyUSB0?baud=9600,
+//                /dev/ttyUSB0: opened at 9600 Bd)
+//   baud         device, lms2xx: serial session rate the scanner is switched to (9600, 19200,
+//                38400, 500000; default 38400; not on tcp, where the adapter sets the line rate)
+//   scan_frequency  device, cola: the scanner's rotation in Hz (default 25; an LMS1xx allows
+//                0.25° at 25 Hz and 0.5° at 25 or 50 Hz, an LMS5xx more: the scanner decides)
 //   tilt_address device: the tilt axis (FLIR/DP PTU protocol), tcp://… or a serial port
 //   tilt_speed   device: deg/s (default 60);  latency: s subtracted from the reception time
 //   reconnect_max  device: s, the longest wait between reconnection attempts (default 5)
-// Device backend: a reader thread sets up the scanner (variant 180° at the resolution of
-// `points`, continuous ranges + reflectance, mode 0x50; ranges only with reflectance 0 where
-// the scanner lacks it), then for each slice r commands the tilt to row r's tilt, waits until
+// Device backend: a reader thread sets up the scanner — LMS 2xx: variant 180° at the resolution
+// of `points`, continuous ranges + reflectance, mode 0x50 (ranges only with reflectance 0 where
+// the scanner lacks it); CoLa-A: login, scan_frequency at the resolution of `points` over the
+// scanner's own field, output range 0°–180° (the half circle in front), distances and 16-bit
+// remission, measurement started, continuous LMDscandata (distances only, reflectance 0, where
+// the data content is refused) — then for each slice r commands the tilt to row r's tilt, waits until
 // the axis reports that position in counts, and takes the second slice telegram that begins
 // after arrival (the LMS sends a slice at the end of its sweep: the first may have been swept
 // while the axis moved). Points use the tilt reached (within half a count of the row's). The timestamp
 // is the host's steady clock at the reception of slice 0 minus `latency`. No truth ports.
-// The scanner's reading 0 is its right (azimuth −90°): column c is reading points − 1 − c.
+// The scanner's reading 0 is its right (azimuth −90°; CoLa-A's angle 0°): column c is reading
+// points − 1 − c. A CoLa-A scan must have `points` distances from 0° at the resolution set, with
+// device status 0; others are counted (malformed, status_errors) and skipped.
 // A device that cannot be set up at start fails start with one line; later losses are
 // survived: process returns TRY_AGAIN, the node logs the loss and the reconnection once each
 // and reconnects with exponential backoff. Counters: see counters().
@@ -51,6 +62,7 @@
 //     plugin: saccade.drivers.sick3d
 //     params: { scene: ../scenes/office_corridor.yaml, points: 361, slices: 210, scan_time: 2.0 }
 #include "device/ptu_protocol.hpp"
+#include "device/sick_cola.hpp"
 #include "device/sick_lms2xx.hpp"
 #include "driver_support.hpp"
 
@@ -190,11 +202,18 @@ class Sick3d : public Node {
                    .doc("No reading beyond this range."))
         .param(Param::Path("pcd").doc("file: organized PCD scans (a file, a folder or a glob)."))
         .param(Param::Path("truth").doc("file: JSON lines of the truth port (jsonl_writer)."))
+        .param(Param::Enum("protocol", {"lms2xx", "cola"}, "lms2xx").doc(
+            "device: lms2xx (LMS 2xx binary telegrams) or cola (CoLa-A of the LMS1xx/5xx, TCP "
+            "port 2111)."))
         .param(Param::String("address", "").doc(
-            "device: the LMS 2xx: tcp://HOST:PORT or a serial port (serial:/dev/ttyUSB0?baud=9600 "
+            "device: the scanner: tcp://HOST:PORT or a serial port (serial:/dev/ttyUSB0?baud=9600 "
             "or /dev/ttyUSB0, opened at 9600 Bd)."))
         .param(Param::Int("baud", 38400).min(9600).max(500000).unit("Bd").doc(
-            "device: serial session rate (9600, 19200, 38400, 500000) the scanner is switched to."))
+            "device, lms2xx: serial session rate (9600, 19200, 38400, 500000) the scanner is "
+            "switched to."))
+        .param(Param::Float("scan_frequency", 25.0).range(1, 100).unit("Hz").doc(
+            "device, cola: the scanner's rotation frequency (which resolutions it allows at "
+            "each is the scanner's: an LMS1xx has 0.25° at 25 Hz, 0.5° at 25 or 50 Hz)."))
         .param(Param::String("tilt_address", "").doc(
             "device: the tilt axis (pan-tilt unit protocol): tcp://HOST:PORT or a serial port."))
         .param(Param::Float("tilt_speed", 60.0).range(1, 1000).unit("deg/s")
@@ -261,7 +280,11 @@ class Sick3d : public Node {
       close_device();
       throw Error(SACCADE_ERROR_DEVICE, std::string(kSick3d) + ": backend device: " +
                                             connecting_ + ": " + e.what() +
-                                            "; check the params address, tilt_address and baud");
+                                            (cola_protocol_
+                                                 ? "; check the params address, tilt_address, "
+                                                   "protocol and scan_frequency"
+                                                 : "; check the params address, tilt_address and "
+                                                   "baud"));
     }
     info("sick3d: connected to " + lms_link_->address().text + " (tilt " +
          tilt_link_->address().text + ")");
@@ -283,7 +306,8 @@ class Sick3d : public Node {
     tilt_link_->clear_interrupt();
     try {
       if (lms_link_->is_open()) {
-        const auto bytes = device::lms2xx::build_stop_stream();
+        const auto bytes = cola_protocol_ ? device::cola::frame("sEN LMDscandata 0")
+                                          : device::lms2xx::build_stop_stream();
         lms_link_->write_all(bytes.data(), bytes.size(), std::chrono::milliseconds(100));
       }
     } catch (const std::exception&) {
@@ -301,14 +325,17 @@ class Sick3d : public Node {
         {"scans", scans_.load(), "complete scans assembled"},
         {"dropped_scans", dropped_scans_.load(),
          "scans lost: not taken before the next one, or cut by a lost connection"},
-        {"bad_crc", bad_crc_.load(), "telegrams dropped for a wrong CRC-16"},
+        {"bad_crc", bad_crc_.load(), "telegrams dropped for a wrong CRC-16 (LMS 2xx)"},
         {"truncated", truncated_.load(), "telegrams cut short (a new one began, or bytes stopped)"},
         {"garbage_bytes", garbage_bytes_.load(), "bytes skipped outside any telegram"},
-        {"nak", nak_.load(), "requests refused with NAK (then sent again)"},
+        {"nak", nak_.load(),
+         "requests refused: NAK (LMS 2xx, then sent again) or sFA (CoLa-A)"},
         {"timeouts", timeouts_.load(), "requests or slices that got no reply in time"},
         {"status_errors", status_errors_.load(),
-         "slices dropped for an error status (error class, implausible values)"},
-        {"malformed", malformed_.load(), "measured-value telegrams whose counts do not fit"},
+         "slices dropped for an error status (error class, implausible values; CoLa-A: device "
+         "status not 0)"},
+        {"malformed", malformed_.load(),
+         "measured-value telegrams whose counts or angles do not fit"},
         {"reconnects", reconnects_.load(), "connections re-established after a loss"},
     };
   }
@@ -404,11 +431,13 @@ class Sick3d : public Node {
     const std::string tilt = p.get_string("tilt_address");
     if (address.empty() || tilt.empty())
       throw std::invalid_argument(std::string(kSick3d) + ": backend 'device' needs params "
-                                  "'address' (the LMS 2xx: tcp://HOST:PORT or a serial port such "
+                                  "'address' (the scanner: tcp://HOST:PORT or a serial port such "
                                   "as /dev/ttyUSB0) and 'tilt_address' (the tilt unit)");
+    cola_protocol_ = p.get_enum_label("protocol") == "cola";
+    scan_frequency_ = p.get_float("scan_frequency");
     baud_ = int(p.get_int("baud"));
     try {
-      (void)device::lms2xx::baud_mode(baud_);
+      if (!cola_protocol_) (void)device::lms2xx::baud_mode(baud_);
       // The LMS 2xx and the PTU both power up at 9600 Bd.
       lms_link_ = std::make_unique<device::ByteLink>(device::parse_link_address(address, 9600));
       tilt_link_ = std::make_unique<device::ByteLink>(device::parse_link_address(tilt, 9600));
@@ -445,10 +474,11 @@ class Sick3d : public Node {
     ptu_->set_speed_deg(tilt_speed_, tilt_speed_);
     tilt_cps_ = std::max(1.0, tilt_speed_ * 3600.0 / ptu_->tilt_resolution_arcsec());
 
+    seen_ = {};
+    if (cola_protocol_) return connect_cola();
     connecting_ = "the LMS 2xx (address)";
     lms_link_->open(milliseconds(2000));
     lms_.emplace(*lms_link_, milliseconds(500), 3);
-    seen_ = {};
     const bool serial = lms_link_->address().kind == device::LinkAddress::Kind::serial;
     const int opened_at = serial ? lms_link_->address().baud : 0;
     if (serial && opened_at != baud_) {
@@ -489,9 +519,51 @@ class Sick3d : public Node {
     sync_counters();
   }
 
+  // The LMS1xx/5xx over CoLa-A: the scan frequency and resolution over the scanner's own
+  // field (kept as it reports it: −45°–225° on an LMS1xx, −5°–185° on an LMS5xx), then the
+  // output range 0°–180° and the data content.
+  void connect_cola() {
+    namespace cola = device::cola;
+    using std::chrono::milliseconds;
+    connecting_ = "the LMS1xx/5xx (address)";
+    lms_link_->open(milliseconds(2000));
+    cola_.emplace(*lms_link_, milliseconds(1000), 3);
+    cola_->set_streaming(false);  // from an earlier session, maybe
+    cola_->login();
+    const uint32_t resolution = uint32_t(std::lround(1800000.0 / (scanner_.points - 1)));
+    const cola::ColaClient::ScanConfig field = cola_->scan_config();
+    cola_->set_scan_config(uint32_t(std::lround(scan_frequency_ * 100)), resolution, field.start,
+                           field.stop);
+    cola_->set_output_range(resolution, 0, 1800000);
+    try {
+      cola_->set_data_content(true);
+      reflectance_ok_ = true;
+    } catch (const cola::ColaError& e) {
+      if (!warned_no_reflectance_)
+        warn(std::string("sick3d: ") + e.what() + ": distances only, reflectance 0");
+      warned_no_reflectance_ = true;
+      reflectance_ok_ = false;
+    }
+    cola_->start_measurement();
+    cola_->run();
+    // After a setting the scanner may need a while (the motor reaching its frequency).
+    const auto ready_by = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+    for (int state; (state = cola_->device_state()) != 1;) {
+      if (state == 2 || std::chrono::steady_clock::now() > ready_by)
+        throw std::runtime_error("the LMS1xx/5xx at " + lms_link_->address().text +
+                                 (state == 2 ? " reports an error state (SCdevicestate 2)"
+                                             : " is not ready after 30 s (SCdevicestate 0)"));
+      std::this_thread::sleep_for(milliseconds(100));
+    }
+    cola_resolution_ = resolution;
+    cola_->set_streaming(true);
+    sync_counters();
+  }
+
   void close_device() {
-    if (lms_) sync_counters();
+    if (lms_ || cola_) sync_counters();
     lms_.reset();
+    cola_.reset();
     ptu_.reset();
     if (lms_link_) lms_link_->close();
     if (tilt_link_) tilt_link_->close();
@@ -499,10 +571,18 @@ class Sick3d : public Node {
 
   // Adds what the current connection's client counted since the last call.
   void sync_counters() {
-    if (!lms_) return;
-    const auto& st = lms_->stats();
-    const ClientCounts now{st.bad_crc, st.truncated, st.garbage_bytes, lms_->naks(),
-                           lms_->timeouts(), lms_->bad_values()};
+    ClientCounts now;
+    if (lms_) {
+      const auto& st = lms_->stats();
+      now = {st.bad_crc, st.truncated, st.garbage_bytes, lms_->naks(), lms_->timeouts(),
+             lms_->bad_values()};
+    } else if (cola_) {
+      const auto& st = cola_->stats();
+      now = {0, st.truncated + st.overlong, st.garbage_bytes, cola_->errors(), cola_->timeouts(),
+             cola_->bad_scans()};
+    } else {
+      return;
+    }
     bad_crc_ += now.bad_crc - seen_.bad_crc;
     truncated_ += now.truncated - seen_.truncated;
     garbage_bytes_ += now.garbage - seen_.garbage;
@@ -557,12 +637,20 @@ class Sick3d : public Node {
     }
   }
 
+  // One slice as either protocol delivers it: readings from the scanner's right.
+  struct Slice {
+    enum class Verdict { usable, error_status, malformed };
+    std::vector<float> range_m, reflectance;  // reflectance empty: none
+    std::chrono::steady_clock::time_point received;
+    Verdict verdict = Verdict::usable;
+  };
+
   // The next usable slice: skips error statuses and wrong sizes; throws after 4 timeouts in a
   // row (the scanner went quiet: reconnect).
-  device::lms2xx::LmsClient::Scan next_slice() {
+  Slice next_slice() {
     int silent = 0;
     for (;;) {
-      auto s = lms_->read_scan(std::chrono::milliseconds(500));
+      std::optional<Slice> s = cola_ ? read_cola_slice() : read_lms_slice();
       sync_counters();
       if (!s) {
         ++timeouts_;
@@ -570,16 +658,46 @@ class Sick3d : public Node {
           throw std::runtime_error("no measured values for 2 s");
         continue;
       }
-      if (device::lms2xx::status_is_error(s->values.status)) {
+      if (s->verdict == Slice::Verdict::error_status) {
         ++status_errors_;
         continue;
       }
-      if (int(s->values.range_m.size()) != scanner_.points) {
+      if (s->verdict == Slice::Verdict::malformed || int(s->range_m.size()) != scanner_.points) {
         ++malformed_;
         continue;
       }
       return std::move(*s);
     }
+  }
+
+  // nullopt on timeout.
+  std::optional<Slice> read_lms_slice() {
+    auto s = lms_->read_scan(std::chrono::milliseconds(500));
+    if (!s) return std::nullopt;
+    if (device::lms2xx::status_is_error(s->values.status))
+      return Slice{{}, {}, s->received, Slice::Verdict::error_status};
+    return Slice{std::move(s->values.range_m), std::move(s->values.reflectance), s->received};
+  }
+
+  std::optional<Slice> read_cola_slice() {
+    namespace cola = device::cola;
+    auto s = cola_->read_scan(std::chrono::milliseconds(500));
+    if (!s) return std::nullopt;
+    Slice slice{{}, {}, s->received};
+    if (s->data.device_status != 0) {
+      slice.verdict = Slice::Verdict::error_status;
+      return slice;
+    }
+    const cola::Channel* dist = s->data.channel("DIST1");
+    if (!dist || dist->start_angle != 0 || dist->step != cola_resolution_) {
+      slice.verdict = Slice::Verdict::malformed;
+      return slice;
+    }
+    slice.range_m = cola::distances_m(*dist);
+    const cola::Channel* rssi = s->data.channel("RSSI1");
+    if (reflectance_ok_ && rssi && rssi->raw.size() == dist->raw.size())
+      slice.reflectance = cola::remission_unit(*rssi, s->data.is_8bit(rssi));
+    return slice;
   }
 
   void scan_forever() {
@@ -597,7 +715,10 @@ class Sick3d : public Node {
           wait_tilt(target);
           // The LMS sends a slice when its sweep ends: the first telegram after arrival may
           // have been swept while the axis moved, the second was swept at the target.
-          lms_->drain();
+          if (cola_)
+            cola_->drain();
+          else
+            lms_->drain();
           (void)next_slice();
           const auto slice = next_slice();
           if (r == 0)
@@ -607,10 +728,10 @@ class Sick3d : public Node {
           const double ct = std::cos(tilt), st = std::sin(tilt);
           for (int c = 0; c < cols; ++c) {
             const size_t reading = size_t(cols - 1 - c);
-            float range = slice.values.range_m[reading];
+            float range = slice.range_m[reading];
             if (!(range > 0.0f && range <= scanner_.max_range)) range = 0.0f;
-            const bool has_reflectance = reflectance_ok_ && !slice.values.reflectance.empty();
-            const float refl = range > 0 && has_reflectance ? slice.values.reflectance[reading] : 0.0f;
+            const bool has_reflectance = reflectance_ok_ && !slice.reflectance.empty();
+            const float refl = range > 0 && has_reflectance ? slice.reflectance[reading] : 0.0f;
             scan.range.at<float>(r, c) = range;
             scan.reflectance.at<float>(r, c) = refl;
             const double az = (90.0 - c * 180.0 / (cols - 1)) * kDeg;
@@ -656,7 +777,11 @@ class Sick3d : public Node {
   int64_t latency_ns_ = 0;
   std::chrono::milliseconds reconnect_max_{5000};
   std::unique_ptr<device::ByteLink> lms_link_, tilt_link_;
+  bool cola_protocol_ = false;
+  double scan_frequency_ = 25;
+  uint32_t cola_resolution_ = 0;  // 1/10000 degree, as set
   std::optional<device::lms2xx::LmsClient> lms_;  // reader thread only (and start)
+  std::optional<device::cola::ColaClient> cola_;  // the same, for CoLa-A
   std::optional<device::PtuClient> ptu_;
   ClientCounts seen_;
   bool reflectance_ok_ = true, warned_no_reflectance_ = false;

@@ -1,6 +1,7 @@
 // End-to-end tests of saccade.drivers.sick3d's device backend against `saccade-emulate sick` on
-// loopback: the device scan of a static scene equals the sim backend's (noise off) within the
-// protocol's quantization (1 cm ranges, 1/255 reflectance), points included; every injected
+// loopback, with the LMS 2xx binary protocol and with CoLa-A: the device scan of a static scene
+// equals the sim backend's (noise off) within the protocol's quantization (LMS 2xx: 1 cm ranges,
+// 1/255 reflectance; CoLa-A: 1 mm, 1/65535), points included; every injected
 // fault (garbage, truncated and late telegrams, corrupted CRCs, error replies) is survived and
 // shows in the node's counters; a dropped connection is recovered; a device that cannot be
 // opened fails start with one clear line; stop returns while the device is silent.
@@ -142,20 +143,28 @@ class Emulator {
 };
 
 std::vector<std::string> emulator_args(const std::string& scene,
-                                       std::vector<std::string> faults = {}) {
+                                       std::vector<std::string> faults = {},
+                                       const std::string& protocol = "lms2xx") {
   std::vector<std::string> args{"sick",         "--scene",     scene,  "--no-noise",
                                 "--points",     "181",         "--slices", "210",
                                 "--slice-rate", "500",         "--tilt-speed", "1000",
-                                "--seed",       "11"};
+                                "--seed",       "11",          "--protocol", protocol};
   args.insert(args.end(), faults.begin(), faults.end());
   return args;
 }
 
-std::map<std::string, std::string> device_params(const Emulator& e) {
+std::map<std::string, std::string> device_params(const Emulator& e,
+                                                 const std::string& protocol = "lms2xx") {
   return {{"backend", "device"}, {"address", e.address()}, {"tilt_address", e.tilt()},
           {"points", "181"},     {"slices", "210"},       {"tilt_speed", "1000"},
-          {"reconnect_max", "0.4"}};
+          {"reconnect_max", "0.4"}, {"protocol", protocol}, {"scan_frequency", "50"}};
 }
+
+// The protocol's quantization of ranges (m) and reflectance.
+struct Quantization {
+  double range, reflectance;
+};
+const Quantization kLms2xx{0.01, 1.0 / 255}, kCola{0.001, 1.0 / 65535};
 
 // Polls a device node (TRY_AGAIN until a scan is ready) for its next scan.
 std::vector<PacketRef> next_scan(NodeInstance& node, std::chrono::seconds timeout) {
@@ -229,17 +238,18 @@ Comparison compare(const std::vector<PacketRef>& device, const std::vector<Packe
   return out;
 }
 
-void check_equivalent(const std::vector<PacketRef>& device, const std::vector<PacketRef>& sim) {
+void check_equivalent(const std::vector<PacketRef>& device, const std::vector<PacketRef>& sim,
+                      const Quantization& q = kLms2xx) {
   const Comparison c = compare(device, sim);
   INFO("readings " << c.readings << ", mismatched " << c.mismatched << ", worst range "
                    << c.worst_range << ", reflectance " << c.worst_reflectance << ", point "
                    << c.worst_point);
   CHECK(c.readings > 5000);  // of 38010: the floor, the walls and the boxes
-  // A reading on either side of max_range after rounding to cm is the only way to differ.
+  // A reading on either side of max_range after rounding is the only way to differ.
   CHECK(c.mismatched <= 2);
-  CHECK(c.worst_range <= 0.005 + 1e-4);       // cm quantization
-  CHECK(c.worst_reflectance <= 1.0 / 255 + 1e-6);
-  CHECK(c.worst_point <= 0.005 + 1e-4);
+  CHECK(c.worst_range <= q.range / 2 + 1e-4);
+  CHECK(c.worst_reflectance <= q.reflectance + 1e-6);
+  CHECK(c.worst_point <= q.range / 2 + 1e-4);
 }
 
 // The count of one fault in the emulator's summary ("faults injected: garbage 2, truncate 0, …").
@@ -265,42 +275,46 @@ size_t count_lines(const std::vector<std::string>& lines, const std::string& par
 
 namespace sdt = sick_device_test;
 
-TEST_CASE("sick3d device: the emulated LMS 2xx on its tilt axis gives the sim backend's scan") {
-  const std::filesystem::path dir = saccade::test::scratch_dir("sick_device_equal");
-  const std::string scene = sdt::write_static_scene(dir);
-  saccade::test::Harness h;
-  const auto sim = sdt::sim_scan(h, scene);
-  sdt::Emulator emulator(sdt::emulator_args(scene));
-  const auto t0 = std::chrono::steady_clock::now().time_since_epoch();
-  auto node = h.make(sdt::kNode, sdt::device_params(emulator));
-  const auto first = sdt::next_scan(*node, std::chrono::seconds(10));
-  sdt::check_equivalent(first, sim);
-  // Timestamps: the host's steady clock at the reception of slice 0 (latency 0), so between
-  // the node's start and now.
-  const int64_t ts = first[sdt::kRangePort]->timestamp_ns;
-  const auto now = std::chrono::steady_clock::now().time_since_epoch();
-  CHECK(ts >= std::chrono::duration_cast<std::chrono::nanoseconds>(t0).count());
-  CHECK(ts <= std::chrono::duration_cast<std::chrono::nanoseconds>(now).count());
-  CHECK(first[sdt::kPointsPort]->timestamp_ns == ts);
-  CHECK_FALSE(first[sdt::kTruthPort]);  // no truth from a device
-  CHECK_FALSE(first[sdt::kTruthObjectsPort]);
-  const auto second = sdt::next_scan(*node, std::chrono::seconds(10));
-  CHECK(second[sdt::kRangePort]->timestamp_ns > ts);
-  sdt::check_equivalent(second, sim);
-  const auto counters = sdt::counters_of(*node);
-  CHECK(counters.at("scans") >= 2);
-  CHECK(counters.at("bad_crc") == 0);
-  CHECK(counters.at("reconnects") == 0);
-  CHECK(sdt::count_lines(h.logs, "sick3d: connected to " + emulator.address()) == 1);
-  // Stop while the device is silent (the reader blocked waiting for a slice) returns promptly.
-  emulator.freeze(true);
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
-  const auto before_stop = std::chrono::steady_clock::now();
-  node->stop();
-  const auto stop_took = std::chrono::steady_clock::now() - before_stop;
-  emulator.freeze(false);
-  CHECK(stop_took < std::chrono::milliseconds(300));
-  CHECK(emulator.finish().find("faults injected") != std::string::npos);
+TEST_CASE("sick3d device: the emulated scanner on its tilt axis gives the sim backend's scan") {
+  for (const std::string protocol : {"lms2xx", "cola"}) {
+    CAPTURE(protocol);
+    const sdt::Quantization& q = protocol == "cola" ? sdt::kCola : sdt::kLms2xx;
+    const std::filesystem::path dir = saccade::test::scratch_dir("sick_device_equal_" + protocol);
+    const std::string scene = sdt::write_static_scene(dir);
+    saccade::test::Harness h;
+    const auto sim = sdt::sim_scan(h, scene);
+    sdt::Emulator emulator(sdt::emulator_args(scene, {}, protocol));
+    const auto t0 = std::chrono::steady_clock::now().time_since_epoch();
+    auto node = h.make(sdt::kNode, sdt::device_params(emulator, protocol));
+    const auto first = sdt::next_scan(*node, std::chrono::seconds(10));
+    sdt::check_equivalent(first, sim, q);
+    // Timestamps: the host's steady clock at the reception of slice 0 (latency 0), so between
+    // the node's start and now.
+    const int64_t ts = first[sdt::kRangePort]->timestamp_ns;
+    const auto now = std::chrono::steady_clock::now().time_since_epoch();
+    CHECK(ts >= std::chrono::duration_cast<std::chrono::nanoseconds>(t0).count());
+    CHECK(ts <= std::chrono::duration_cast<std::chrono::nanoseconds>(now).count());
+    CHECK(first[sdt::kPointsPort]->timestamp_ns == ts);
+    CHECK_FALSE(first[sdt::kTruthPort]);  // no truth from a device
+    CHECK_FALSE(first[sdt::kTruthObjectsPort]);
+    const auto second = sdt::next_scan(*node, std::chrono::seconds(10));
+    CHECK(second[sdt::kRangePort]->timestamp_ns > ts);
+    sdt::check_equivalent(second, sim, q);
+    const auto counters = sdt::counters_of(*node);
+    CHECK(counters.at("scans") >= 2);
+    CHECK(counters.at("bad_crc") == 0);
+    CHECK(counters.at("reconnects") == 0);
+    CHECK(sdt::count_lines(h.logs, "sick3d: connected to " + emulator.address()) == 1);
+    // Stop while the device is silent (the reader blocked waiting for a slice) returns promptly.
+    emulator.freeze(true);
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    const auto before_stop = std::chrono::steady_clock::now();
+    node->stop();
+    const auto stop_took = std::chrono::steady_clock::now() - before_stop;
+    emulator.freeze(false);
+    CHECK(stop_took < std::chrono::milliseconds(300));
+    CHECK(emulator.finish().find("faults injected") != std::string::npos);
+  }
 }
 
 TEST_CASE("sick3d device: every injected fault is survived and counted") {
@@ -312,6 +326,7 @@ TEST_CASE("sick3d device: every injected fault is survived and counted") {
     std::vector<std::string> flags;
     std::string fault;                  // as the emulator's summary names it
     std::vector<std::string> counters;  // at least one of them counts the fault
+    std::string protocol = "lms2xx";
   };
   const Case cases[] = {
       {{"--garbage", "0.05"}, "garbage", {"garbage_bytes"}},
@@ -319,16 +334,22 @@ TEST_CASE("sick3d device: every injected fault is survived and counted") {
       {{"--corrupt-crc", "0.02"}, "corrupt_crc", {"bad_crc"}},
       {{"--error-reply", "0.02"}, "error_reply", {"status_errors", "nak"}},
       {{"--late", "0.003", "--late-ms", "700"}, "late", {"timeouts"}},
+      {{"--garbage", "0.05"}, "garbage", {"garbage_bytes"}, "cola"},
+      {{"--truncate", "0.02"}, "truncate", {"truncated"}, "cola"},
+      {{"--error-reply", "0.02"}, "error_reply", {"status_errors"}, "cola"},
+      {{"--late", "0.003", "--late-ms", "1200"}, "late", {"timeouts"}, "cola"},
   };
   for (const Case& c : cases) {
     CAPTURE(c.flags[0]);
-    sdt::Emulator emulator(sdt::emulator_args(scene, c.flags));
-    auto node = h.make(sdt::kNode, sdt::device_params(emulator));
+    CAPTURE(c.protocol);
+    sdt::Emulator emulator(sdt::emulator_args(scene, c.flags, c.protocol));
+    auto node = h.make(sdt::kNode, sdt::device_params(emulator, c.protocol));
     // Faults hit the setup too; every scan that survives them equals the sim scan. Scans are
     // taken until the fault has been counted (the faults are random: at most 4 scans).
     uint64_t counted = 0;
     for (int scans = 0; scans < 4 && counted == 0; ++scans) {
-      sdt::check_equivalent(sdt::next_scan(*node, std::chrono::seconds(15)), sim);
+      sdt::check_equivalent(sdt::next_scan(*node, std::chrono::seconds(15)), sim,
+                            c.protocol == "cola" ? sdt::kCola : sdt::kLms2xx);
       const auto counters = sdt::counters_of(*node);
       counted = 0;
       for (const auto& name : c.counters) counted += counters.at(name);
@@ -408,6 +429,24 @@ TEST_CASE("sick3d device: no device gives one clear line at start; bad params at
       h.create_error(sdt::kNode, {{"backend", "device"}, {"address", "ftp://x"},
                                   {"tilt_address", "tcp://127.0.0.1:1"}}),
       "ftp://x"));
+}
+
+TEST_CASE("sick3d device: a CoLa-A scanner that refuses the settings fails start with its answer") {
+  saccade::test::Harness h;
+  sdt::Emulator emulator(sdt::emulator_args(
+      sdt::write_static_scene(saccade::test::scratch_dir("sick_device_cola_refused")), {},
+      "cola"));
+  // 30 Hz is not one of the emulated scanner's frequencies: mLMPsetscancfg answers status 1.
+  auto params = sdt::device_params(emulator, "cola");
+  params["scan_frequency"] = "30";
+  const std::string message = h.create_error(sdt::kNode, params);
+  INFO(message);
+  CHECK(message.find("backend device: the LMS1xx/5xx (address): ") != std::string::npos);
+  CHECK(message.find("mLMPsetscancfg") != std::string::npos);
+  CHECK(message.find("30 Hz") != std::string::npos);
+  CHECK(message.find("check the params address, tilt_address, protocol and scan_frequency") !=
+        std::string::npos);
+  CHECK(message.find('\n') == std::string::npos);
 }
 
 #endif  // SACCADE_EMULATOR

@@ -454,7 +454,7 @@ Telegram LmsClient::request(const std::vector<uint8_t>& bytes, uint8_t reply_com
           throw LmsError(where() + ": " + std::string(what) + " not acknowledged (reply 0x92)");
         if (t.command == kReplyValues || t.command == kReplyRangeReflectance) {
           if (auto v = parse_measured_values(t))
-            scans_.push_back({std::move(*v), item->first_byte});
+            scans_.push({std::move(*v), item->first_byte});
           else
             ++bad_values_;
         }
@@ -498,29 +498,19 @@ VariantReply LmsClient::set_variant(int angle_deg, int resolution_centideg) {
 }
 
 std::optional<LmsClient::Scan> LmsClient::read_scan(std::chrono::milliseconds timeout) {
-  const auto deadline = Clock::now() + timeout;
-  for (;;) {
+  auto collect = [&] {
     while (auto item = decoder_.next()) {
       if (item->kind != DecodedItem::Kind::telegram) continue;
       const Telegram& t = item->telegram;
       if (t.command != kReplyValues && t.command != kReplyRangeReflectance) continue;
-      if (item->first_byte < not_before_) continue;  // began before the last drain()
+      if (scans_.stale(item->first_byte)) continue;  // began before the last drain()
       if (auto v = parse_measured_values(t))
-        scans_.push_back({std::move(*v), item->first_byte});
+        scans_.push({std::move(*v), item->first_byte});
       else
         ++bad_values_;
     }
-    while (!scans_.empty() && scans_.front().received < not_before_) scans_.pop_front();
-    if (!scans_.empty()) {
-      Scan s = std::move(scans_.front());
-      scans_.pop_front();
-      return s;
-    }
-    const auto now = Clock::now();
-    if (now >= deadline) return std::nullopt;
-    pump(std::chrono::duration_cast<std::chrono::milliseconds>(deadline - now) +
-         std::chrono::milliseconds(1));
-  }
+  };
+  return scans_.wait(timeout, collect, [&](std::chrono::milliseconds t) { pump(t); });
 }
 
 void LmsClient::drain() {
@@ -528,9 +518,7 @@ void LmsClient::drain() {
   }
   while (decoder_.next()) {
   }
-  scans_.clear();
-  // The bytes of a frame in progress arrived before now: its telegram is dropped too.
-  not_before_ = Clock::now();
+  scans_.drained();
 }
 
 void LmsClient::reset() {

@@ -21,6 +21,7 @@
 #pragma once
 
 #include "byte_link.hpp"
+#include "scan_queue.hpp"
 
 #include <chrono>
 #include <cstddef>
@@ -286,8 +287,7 @@ class LmsClient {
   std::chrono::milliseconds reply_timeout_;
   int tries_;
   TelegramDecoder decoder_;
-  std::deque<Scan> scans_;
-  Clock::time_point not_before_{};
+  ScanQueue<Scan> scans_;
   uint64_t timeouts_ = 0, naks_ = 0, bad_values_ = 0;
 };
 

@@ -1,4 +1,5 @@
-// `saccade-emulate sick`: a SICK LMS 2xx on a nodding mount. The scanner speaks the LMS 2xx
+// `saccade-emulate sick`: a SICK LMS 2xx on a nodding mount (or, with --protocol cola, an
+// LMS1xx/5xx speaking CoLa-A: see ColaScannerSession). The scanner speaks the LMS 2xx
 // binary telegram protocol on one port (ACK before every reply, NAK for a damaged request; mode
 // changes with the setup password and the baud rates, the variant = angular resolution, status,
 // measured values on request, continuous output of ranges (0xB0) or of ranges + reflectance
@@ -16,6 +17,7 @@
 #include "serve.hpp"
 
 #include "../device/ptu_protocol.hpp"
+#include "../device/sick_cola.hpp"
 #include "../device/sick_lms2xx.hpp"
 
 #include "saccade/sim/render.hpp"
@@ -40,6 +42,7 @@ using std::chrono::milliseconds;
 
 struct SickEmulatorOptions {
   ServeOptions serve;
+  std::string protocol = "lms2xx";  // or "cola"
   std::string tilt_listen = "tcp://127.0.0.1:0";
   std::string scene;
   int64_t seed = -1;
@@ -420,6 +423,185 @@ class ScannerSession {
   double sweep_start_tilt_ = 0;  // deg, where the axis was when the current sweep began
 };
 
+// One host's CoLa-A session with an LMS1xx/5xx-like scanner whose field is −45° to 225° (the
+// LMS1xx's) but which sees, like the simulator's scanner, only 0° to 180°: the output range
+// must be that half circle. What it answers: SetAccessMode (level 3, SICK's factory hash),
+// LMPscancfg / mLMPsetscancfg (25, 50, 75, 100 Hz; 0.25°, 0.5°, 1°), LMPoutputRange,
+// LMDscandatacfg (remission on or off, 8 or 16 bits), LMCstartmeas / LMCstopmeas, Run,
+// SCdevicestate, LMDscandata (polled with sRN, streamed with sEN). Settings need the login
+// (sFA 1 for a method, sFA A for a variable otherwise), an unknown name gets sFA 2 or 3, an
+// unknown command type sFA C, unreadable arguments sFA 5. Streamed scans go out at
+// --slice-rate whatever scan frequency is set (a test should not wait for a real 25 Hz), each
+// rendered at the tilt the axis had when the previous one was sent, like the LMS 2xx session.
+// Faults: the generic ones, and --error-reply P (a streamed scan sent with device status 1,
+// error); CoLa-A has no checksum.
+class ColaScannerSession {
+ public:
+  ColaScannerSession(Connection& connection, TiltAxis& axis, SliceRenderer& renderer,
+                     const SickEmulatorOptions& options)
+      : c_(connection), axis_(axis), renderer_(renderer),
+        resolution_(uint32_t(std::lround(1800000.0 / (options.points - 1)))),
+        period_(std::chrono::duration_cast<Clock::duration>(
+            std::chrono::duration<double>(1.0 / options.slice_rate))) {}
+
+  void run() {
+    uint8_t buffer[2048];
+    auto next_scan = Clock::now() + period_;
+    for (;;) {
+      const auto wait = streaming_ ? std::max(milliseconds(0), std::chrono::ceil<milliseconds>(
+                                                                   next_scan - Clock::now()))
+                                   : milliseconds(200);
+      const size_t n = c_.read_some(buffer, sizeof buffer, wait);
+      splitter_.feed(buffer, n);
+      while (auto f = splitter_.next()) handle(f->body);
+      if (streaming_ && Clock::now() >= next_scan) {
+        send_scan("sSN", sweep_start_tilt_);
+        sweep_start_tilt_ = axis_.degrees();
+        next_scan += period_;
+        if (next_scan < Clock::now()) next_scan = Clock::now() + period_;  // fell behind
+      }
+    }
+  }
+
+ private:
+  static constexpr int32_t kFieldStart = -450000, kFieldStop = 2250000;  // the LMS1xx's field
+  static constexpr int32_t kSeenStart = 0, kSeenStop = 1800000;          // what is rendered
+
+  void answer(const std::string& body) { c_.reply(device::cola::frame(body)); }
+  void error(int code) { answer("sFA " + device::cola::to_hex(code)); }
+
+  void handle(std::string_view body) {
+    namespace cola = device::cola;
+    const auto t = cola::split_tokens(body);
+    if (t.size() < 2) return error(0xC);
+    const std::string type(t[0]), name(t[1]);
+    auto number = [&](size_t i, int bits, bool is_signed) -> std::optional<int64_t> {
+      return i < t.size() ? cola::parse_number(t[i], bits, is_signed) : std::nullopt;
+    };
+    if (type == "sMN") {
+      if (name == "SetAccessMode") {
+        const auto level = number(2, 8, false);
+        logged_in_ = t.size() == 4 && level == cola::kAuthorizedClient &&
+                     t[3] == cola::kAuthorizedClientHash;
+        return answer(std::string("sAN SetAccessMode ") + (logged_in_ ? "1" : "0"));
+      }
+      if (name == "Run") {
+        logged_in_ = false;
+        return answer("sAN Run 1");
+      }
+      if (name == "LMCstartmeas" || name == "LMCstopmeas") return answer("sAN " + name + " 0");
+      if (name == "mLMPsetscancfg") {
+        if (!logged_in_) return error(1);
+        const auto f = number(2, 32, false), sectors = number(3, 16, false),
+                   r = number(4, 32, false), a = number(5, 32, true), b = number(6, 32, true);
+        if (t.size() != 7 || !f || !sectors || !r || !a || !b) return error(5);
+        const bool f_ok = *f == 2500 || *f == 5000 || *f == 7500 || *f == 10000;
+        const bool r_ok = *r == 2500 || *r == 5000 || *r == 10000;
+        const bool area_ok = *sectors == 1 && *a == kFieldStart && *b == kFieldStop;
+        const int status = !f_ok && !r_ok ? 3 : !f_ok ? 1 : !r_ok ? 2 : !area_ok ? 4 : 0;
+        if (status == 0) {
+          frequency_ = uint32_t(*f);
+          resolution_ = uint32_t(*r);
+        }
+        return answer("sAN mLMPsetscancfg " + std::to_string(status) + " " + scan_config());
+      }
+      return error(2);
+    }
+    if (type == "sRN") {
+      if (name == "LMPscancfg") return answer("sRA LMPscancfg " + scan_config());
+      if (name == "SCdevicestate") return answer("sRA SCdevicestate 1");
+      if (name == "LMDscandata") return send_scan("sRA", axis_.degrees());
+      return error(3);
+    }
+    if (type == "sWN") {
+      if (name != "LMPoutputRange" && name != "LMDscandatacfg") return error(3);
+      if (!logged_in_) return error(0xA);
+      if (name == "LMPoutputRange") {
+        const auto sectors = number(2, 16, false), r = number(3, 32, false),
+                   a = number(4, 32, true), b = number(5, 32, true);
+        if (t.size() != 6 || !sectors || !r || !a || !b) return error(5);
+        // The simulated scanner sees the half circle in front, at the scan's resolution.
+        if (*sectors != 1 || *r != resolution_ || *a != kSeenStart || *b != kSeenStop)
+          return error(4);
+        return answer("sWA LMPoutputRange");
+      }
+      // channel (2 tokens), remission, resolution, unit, encoder (2), position, name, comment,
+      // time, output interval.
+      const auto remission = number(4, 8, false), bits16 = number(5, 8, false);
+      if (t.size() != 14 || !remission || *remission > 1 || !bits16 || *bits16 > 1)
+        return error(5);
+      remission_ = *remission == 1;
+      remission_16bit_ = *bits16 == 1;
+      return answer("sWA LMDscandatacfg");
+    }
+    if (type == "sEN") {
+      if (name != "LMDscandata") return error(0xF);
+      const auto on = number(2, 8, false);
+      if (t.size() != 3 || !on || *on > 1) return error(5);
+      streaming_ = *on == 1;
+      sweep_start_tilt_ = axis_.degrees();
+      return answer(std::string("sEA LMDscandata ") + (streaming_ ? "1" : "0"));
+    }
+    error(0xC);
+  }
+
+  std::string scan_config() const {
+    namespace cola = device::cola;
+    return cola::to_hex(frequency_) + " 1 " + cola::to_hex(resolution_) + " " +
+           cola::to_hex(kFieldStart) + " " + cola::to_hex(kFieldStop);
+  }
+
+  void send_scan(const char* type, double tilt_deg) {
+    namespace cola = device::cola;
+    const int points = int((kSeenStop - kSeenStart) / resolution_) + 1;
+    std::vector<float> range, reflectance;
+    renderer_.render(tilt_deg * std::numbers::pi / 180.0, points, scan_counter_, range,
+                     reflectance);
+    cola::ScanData scan;
+    scan.serial_number = 0x5ACCADE;
+    scan.telegram_counter = telegram_counter_++;
+    scan.scan_counter = scan_counter_++;
+    const auto since_start = std::chrono::duration_cast<std::chrono::microseconds>(
+        Clock::now() - epoch_).count();
+    scan.time_since_start_us = uint32_t(since_start);
+    scan.time_of_transmission_us = uint32_t(since_start);
+    scan.scan_frequency = frequency_;
+    // Readings per second over a full turn, in 100 Hz: 25 Hz at 0.25° → 360 (36 kHz).
+    scan.measurement_frequency = uint32_t(frequency_ / 100.0 * (3600000.0 / resolution_) / 100.0);
+    if (type == std::string_view("sSN") && c_.faults().roll(Fault::error_reply))
+      scan.device_status = 1;
+    cola::Channel dist{"DIST1", 1.0f, 0.0f, kSeenStart, uint16_t(resolution_), {}};
+    dist.raw.reserve(range.size());
+    // mm at scale 1; 0 = no echo, as beyond the 16 bits' 65.535 m.
+    for (float r : range) {
+      const long mm = std::lround(double(r) * 1000.0);
+      dist.raw.push_back(r > 0 && mm <= 0xFFFF ? uint32_t(mm) : 0u);
+    }
+    scan.channels16.push_back(std::move(dist));
+    if (remission_) {
+      cola::Channel rssi{"RSSI1", 1.0f, 0.0f, kSeenStart, uint16_t(resolution_), {}};
+      const double full = remission_16bit_ ? 65535.0 : 255.0;
+      for (float f : reflectance)
+        rssi.raw.push_back(uint32_t(std::clamp(std::lround(double(f) * full), 0L, long(full))));
+      (remission_16bit_ ? scan.channels16 : scan.channels8).push_back(std::move(rssi));
+    }
+    answer(cola::encode_scan_data(scan, type));
+  }
+
+  Connection& c_;
+  TiltAxis& axis_;
+  SliceRenderer& renderer_;
+  device::cola::FrameSplitter splitter_;
+  bool logged_in_ = false, streaming_ = false, remission_ = true, remission_16bit_ = false;
+  uint32_t frequency_ = 5000;  // 1/100 Hz
+  uint32_t resolution_;        // 1/10000 degree
+  Clock::duration period_;
+  uint16_t telegram_counter_ = 0;
+  uint64_t scan_counter_ = 0;
+  double sweep_start_tilt_ = 0;  // deg
+  Clock::time_point epoch_ = Clock::now();
+};
+
 // The tilt resolution for which slice r of an N-slice scan (tilt 60° − r·120°/(N−1)) is a whole
 // number of counts: an even number of counts per slice step (60° is (N−1)/2 steps), the one
 // nearest the PTU-46's resolution.
@@ -434,13 +616,20 @@ double resolution_for_slices(int slices) {
 void add_sick_command(CLI::App& app) {
   auto o = std::make_shared<SickEmulatorOptions>();
   CLI::App* command = app.add_subcommand(
-      "sick", "A SICK LMS 2xx (binary telegrams) on a nodding tilt axis (pan-tilt ASCII "
-              "protocol on --tilt-listen), its slices rendered from a scene by the simulator");
+      "sick", "A SICK LMS 2xx (binary telegrams; --protocol cola: an LMS1xx/5xx speaking "
+              "CoLa-A) on a nodding tilt axis (pan-tilt ASCII protocol on --tilt-listen), its "
+              "slices rendered from a scene by the simulator");
   add_serve_options(*command, o->serve);
   add_fault_option(*command, o->serve, Fault::corrupt_crc,
                    "Probability per telegram of a damaged CRC");
   add_fault_option(*command, o->serve, Fault::error_reply,
-                   "Probability per request of a NAK, per streamed telegram of an error status");
+                   "Probability per request of a NAK, per streamed telegram of an error status "
+                   "(cola: per streamed scan of device status 1, error)");
+  command->add_option("--protocol", o->protocol,
+                      "The scanner's protocol: lms2xx (binary telegrams) or cola (CoLa-A, "
+                      "LMS1xx/5xx)")
+      ->check(CLI::IsMember({"lms2xx", "cola"}))
+      ->capture_default_str();
   command->add_option("--tilt-listen", o->tilt_listen,
                       "Where the tilt axis serves its pan-tilt protocol: tcp://127.0.0.1:PORT or pty")
       ->capture_default_str();
@@ -474,6 +663,9 @@ void add_sick_command(CLI::App& app) {
       ->check(CLI::Range(0.1, 5000.0))
       ->capture_default_str();
   command->callback([o] {
+    if (o->protocol == "cola" && o->serve.faults.corrupt_crc > 0)
+      throw std::runtime_error("sick: --corrupt-crc does not apply to --protocol cola (CoLa-A "
+                               "telegrams have no checksum)");
     sim::Scene scene;
     try {
       scene = sim::load_scene(o->scene);
@@ -492,8 +684,13 @@ void add_sick_command(CLI::App& app) {
     std::vector<Service> services;
     services.push_back(Service{o->serve.listen, "",
                                [&](Connection& c) {
-                                 ScannerSession session(c, axis, renderer, options);
-                                 session.run();
+                                 if (options.protocol == "cola") {
+                                   ColaScannerSession session(c, axis, renderer, options);
+                                   session.run();
+                                 } else {
+                                   ScannerSession session(c, axis, renderer, options);
+                                   session.run();
+                                 }
                                }});
     services.push_back(Service{o->tilt_listen, "tilt",
                                [&](Connection& c) { serve_tilt(c, axis); }, &tilt_faults});
