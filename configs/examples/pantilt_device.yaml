@@ -12,6 +12,9 @@
 # --disconnect-after 500 --down-ms 2000 --camera-drop-after 100.
 # A real unit: --set ptu.address=/dev/ttyUSB0 (9600 baud; ?baud= or ptu.baud for others) and
 # --set ptu.camera=/dev/video0 (docs/drivers.md: permissions, udev rules).
+# A Sony VISCA camera (EVI-D70, EVI-D31) instead: `--protocol visca` on the emulator and
+# `--set ptu.protocol=visca` here (a real one: --set ptu.visca_model=evi-d31 for a D31,
+# ptu.visca_address for a camera further down the chain).
 saccade: 1
 name: pantilt_device
 mode: live

@@ -1,7 +1,8 @@
 // saccade.drivers.pantilt — a color camera on a pan-tilt unit (modelled on a Directed Perception
 // PTU-46: pan ±159°, tilt −47° to +31°), steered by absolute pan/tilt targets with slew-rate
 // limits; rendered from a scene (`sim`), read from recordings (`file`), or a real unit (`device`:
-// a FLIR / Directed Perception PTU over its ASCII protocol and a camera through VideoCapture).
+// a FLIR / Directed Perception PTU over its ASCII protocol, or a Sony VISCA pan-tilt camera such as
+// the EVI-D70 or EVI-D31, and a camera through VideoCapture).
 //
 // Ports:
 //   in  command   vector (optional): absolute targets in degrees, [pan, tilt], or named
@@ -28,9 +29,13 @@
 //   states                      file: JSON lines of the state port (jsonl_writer); without it
 //                               the state is constant at initial_pan / initial_tilt
 //   truth                       file: JSON lines of the truth port
-//   address, baud               device: the PTU, "tcp://HOST:PORT" (serial-to-Ethernet adapter,
+//   protocol                    device: ptu (default) or visca
+//   address, baud               device: the unit, "tcp://HOST:PORT" (serial-to-Ethernet adapter,
 //                               `saccade emulate ptu`) or a serial port "/dev/ttyUSB0"
 //                               ("serial:/dev/ttyUSB0?baud=9600"); baud default 9600
+//   visca_model, visca_address  device, visca: evi-d70 (default) or evi-d31, whose position units,
+//                               ranges and speed levels are used; the camera's address 1..7 on
+//                               the chain (default 1)
 //   camera                      device: /dev/videoN, a camera index, or a URL / pipeline that
 //                               VideoCapture opens (an IP camera's MJPEG stream)
 //   latency, timeout            device: seconds between exposure and reception (subtracted from
@@ -38,7 +43,10 @@
 // Timestamps: frame i at i·1e9/fps (file: the recorded state or truth timestamps if given;
 // device: the host's steady clock when the frame arrived, minus `latency`).
 // Device backend: the limits and speeds are sent to the unit (its own limits are queried and
-// the tighter ones used), and it starts at initial_pan/initial_tilt. A PTU thread applies the
+// the tighter ones used; VISCA: the model's), and it starts at initial_pan/initial_tilt. VISCA
+// speeds are levels: the lowest level not slower than pan_speed / tilt_speed, levels taken as
+// proportional to the model's top speed; VISCA's pan is positive to the right, so its positions
+// are negated. A PTU thread applies the
 // newest command and polls the positions (integer counts: arrived = equal counts); a camera
 // thread grabs frames. process() returns the newest frame with the state the unit reported at
 // or before the frame's time, or SACCADE_TRY_AGAIN; no truth. A unit or camera lost is reopened
@@ -55,6 +63,7 @@
 #include "driver_support.hpp"
 
 #include "device/ptu_protocol.hpp"
+#include "device/visca.hpp"
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -79,6 +88,9 @@ constexpr const char* kPantilt = "saccade.drivers.pantilt";
 struct PtuDeviceSettings {
   std::string address;  // as given; parsed by device::parse_link_address
   int baud = 9600;
+  bool visca = false;
+  device::visca::Model visca_model;
+  int visca_address = 1;
   std::string camera;
   double latency_s = 0, timeout_s = 0.5, fps = 30;
   int width = 640, height = 480;
@@ -93,13 +105,159 @@ struct PtuSample {
 };
 
 
+// A refusal by the unit (PTU "!", VISCA z0 6s EE FF): logged, and the next round tries again.
+struct UnitRefused : std::runtime_error {
+  UnitRefused(const std::string& what, std::string reply)
+      : std::runtime_error(what), reply(std::move(reply)) {}
+  std::string reply;  // the unit's own words or code, to log each different one once
+};
+
+// The pan-tilt unit of the device backend in integer counts of its own resolution, pan + = left.
+// [PTU thread] for everything, after the link opened.
+class PanTiltUnit {
+ public:
+  virtual ~PanTiltUnit() = default;
+  virtual const char* kind() const = 0;  // "PTU", "VISCA camera": for messages
+  virtual void initialize() = 0;
+  virtual double pan_arcsec_per_count() const = 0;
+  virtual double tilt_arcsec_per_count() const = 0;
+  virtual int32_t pan_counts(double deg) const = 0;
+  virtual int32_t tilt_counts(double deg) const = 0;
+  virtual double pan_deg(int32_t counts) const = 0;
+  virtual double tilt_deg(int32_t counts) const = 0;
+  virtual int32_t pan_min() const = 0;
+  virtual int32_t pan_max() const = 0;
+  virtual int32_t tilt_min() const = 0;
+  virtual int32_t tilt_max() const = 0;
+  virtual void set_speed_deg(double pan, double tilt) = 0;  // the unit's nearest, at most these
+  // New targets; `pan_changed` / `tilt_changed` say which differ from the last sent.
+  virtual void move_to(int32_t pan, int32_t tilt, bool pan_changed, bool tilt_changed) = 0;
+  virtual std::pair<int32_t, int32_t> position() = 0;
+  struct Counts {
+    uint64_t errors = 0, timeouts = 0, garbled = 0;
+  };
+  virtual Counts counts() const = 0;
+};
+
+class PtuUnit : public PanTiltUnit {
+ public:
+  PtuUnit(device::ByteLink& link, std::chrono::milliseconds timeout)
+      : ptu_(link, timeout, /*attempts=*/3) {}
+  const char* kind() const override { return "PTU"; }
+  void initialize() override { refusals([&] { ptu_.initialize(); }); }
+  double pan_arcsec_per_count() const override { return ptu_.pan_resolution_arcsec(); }
+  double tilt_arcsec_per_count() const override { return ptu_.tilt_resolution_arcsec(); }
+  int32_t pan_counts(double deg) const override { return ptu_.pan_counts(deg); }
+  int32_t tilt_counts(double deg) const override { return ptu_.tilt_counts(deg); }
+  double pan_deg(int32_t c) const override { return ptu_.pan_deg(c); }
+  double tilt_deg(int32_t c) const override { return ptu_.tilt_deg(c); }
+  int32_t pan_min() const override { return ptu_.pan_min(); }
+  int32_t pan_max() const override { return ptu_.pan_max(); }
+  int32_t tilt_min() const override { return ptu_.tilt_min(); }
+  int32_t tilt_max() const override { return ptu_.tilt_max(); }
+  void set_speed_deg(double pan, double tilt) override {
+    int32_t pan_speed = ptu_.pan_counts(pan), tilt_speed = ptu_.tilt_counts(tilt);
+    try {  // the upper speeds (PU, TU): not every firmware answers them
+      pan_speed = int32_t(std::min<int64_t>(pan_speed, ptu_.query_integer("PU")));
+      tilt_speed = int32_t(std::min<int64_t>(tilt_speed, ptu_.query_integer("TU")));
+    } catch (const device::PtuError&) {
+    }
+    refusals([&] { ptu_.set_speed_counts(pan_speed, tilt_speed); });
+  }
+  void move_to(int32_t pan, int32_t tilt, bool pan_changed, bool tilt_changed) override {
+    refusals([&] {
+      if (pan_changed) ptu_.move_pan_counts(pan);
+      if (tilt_changed) ptu_.move_tilt_counts(tilt);
+    });
+  }
+  std::pair<int32_t, int32_t> position() override {
+    return refusals([&] { return ptu_.position_counts(); });
+  }
+  Counts counts() const override {
+    return {ptu_.error_replies(), ptu_.timeouts(),
+            ptu_.bad_replies() + ptu_.discarded_lines() + ptu_.noisy_replies()};
+  }
+
+ private:
+  template <class F>
+  auto refusals(F&& f) -> decltype(f()) {
+    try {
+      return f();
+    } catch (const device::PtuError& e) {
+      throw UnitRefused(e.what(), e.reply);
+    }
+  }
+  device::PtuClient ptu_;
+};
+
+class ViscaUnit : public PanTiltUnit {
+ public:
+  ViscaUnit(device::ByteLink& link, std::chrono::milliseconds timeout,
+            const device::visca::Model& model, int address)
+      : visca_(link, address, timeout, /*attempts=*/3), m_(model) {}
+  const char* kind() const override { return "VISCA camera"; }
+  void initialize() override { refusals([&] { visca_.initialize(); }); }
+  // VISCA's pan is positive to the right: counts here are its positions negated.
+  double pan_arcsec_per_count() const override { return m_.pan_deg_per_unit * 3600.0; }
+  double tilt_arcsec_per_count() const override { return m_.tilt_deg_per_unit * 3600.0; }
+  int32_t pan_counts(double deg) const override {
+    return int32_t(std::lround(deg / m_.pan_deg_per_unit));
+  }
+  int32_t tilt_counts(double deg) const override {
+    return int32_t(std::lround(deg / m_.tilt_deg_per_unit));
+  }
+  double pan_deg(int32_t c) const override { return c * m_.pan_deg_per_unit; }
+  double tilt_deg(int32_t c) const override { return c * m_.tilt_deg_per_unit; }
+  int32_t pan_min() const override { return -m_.pan_max; }
+  int32_t pan_max() const override { return -m_.pan_min; }
+  int32_t tilt_min() const override { return m_.tilt_min; }
+  int32_t tilt_max() const override { return m_.tilt_max; }
+  void set_speed_deg(double pan, double tilt) override {
+    pan_level_ = device::visca::speed_level(pan, m_.pan_levels, m_.pan_max_speed);
+    tilt_level_ = device::visca::speed_level(tilt, m_.tilt_levels, m_.tilt_max_speed);
+  }
+  // One absolute command moves both axes.
+  void move_to(int32_t pan, int32_t tilt, bool, bool) override {
+    refusals([&] { visca_.move_to(pan_level_, tilt_level_, int16_t(-pan), int16_t(tilt)); });
+  }
+  std::pair<int32_t, int32_t> position() override {
+    const auto [pan, tilt] = refusals([&] { return visca_.position(); });
+    return {-int32_t(pan), int32_t(tilt)};
+  }
+  Counts counts() const override {
+    const auto& st = visca_.stats();
+    return {visca_.error_replies(), visca_.timeouts(),
+            st.overlong + st.garbage_bytes + visca_.stray_replies()};
+  }
+
+ private:
+  template <class F>
+  auto refusals(F&& f) -> decltype(f()) {
+    try {
+      return f();
+    } catch (const device::visca::ViscaError& e) {
+      char code[8];
+      std::snprintf(code, sizeof code, "%02X", e.code);
+      throw UnitRefused(e.what(), code);
+    }
+  }
+  device::visca::ViscaClient visca_;
+  device::visca::Model m_;
+  int pan_level_ = 1, tilt_level_ = 1;
+};
+
 // The PTU and the camera of the device backend, each served by its own thread, reconnecting
 // with bounded exponential backoff. [process] for take_frame/set_targets/notes, [any-thread]
 // for the counters.
 class PtuCameraDevice {
  public:
   explicit PtuCameraDevice(PtuDeviceSettings s)
-      : s_(std::move(s)), link_(device::parse_link_address(s_.address, s_.baud)), ptu_(link_, timeout(), /*attempts=*/3) {}
+      : s_(std::move(s)), link_(device::parse_link_address(s_.address, s_.baud)) {
+    if (s_.visca)
+      unit_ = std::make_unique<ViscaUnit>(link_, timeout(), s_.visca_model, s_.visca_address);
+    else
+      unit_ = std::make_unique<PtuUnit>(link_, timeout());
+  }
   ~PtuCameraDevice() { stop(); }
 
   // Opens both devices once (a failure is one clear line), sends limits, speeds and the
@@ -123,8 +281,8 @@ class PtuCameraDevice {
       throw;
     } catch (const std::exception& e) {
       throw Error(SACCADE_ERROR_DEVICE,
-                  std::string(kPantilt) + ": backend device: cannot use the PTU at '" +
-                      s_.address + "': " + e.what() +
+                  std::string(kPantilt) + ": backend device: cannot use the " + unit_->kind() +
+                      " at '" + s_.address + "': " + e.what() +
                       " (check the address, that the unit is powered and cabled, the baud rate; "
                       "for a serial port: membership of group dialout or a udev rule)");
     }
@@ -190,10 +348,11 @@ class PtuCameraDevice {
   }
 
   std::vector<Counter> counters() const {
-    return {{"ptu_errors", ptu_errors_.load(), "commands the PTU refused with '!' (error replies)"},
-            {"ptu_timeouts", ptu_timeouts_.load(), "PTU commands without a reply in time"},
+    return {{"ptu_errors", ptu_errors_.load(),
+             "commands the unit refused (PTU: '!' replies; VISCA: errors but 'canceled')"},
+            {"ptu_timeouts", ptu_timeouts_.load(), "unit commands without a reply in time"},
             {"ptu_garbled", ptu_garbled_.load(),
-             "PTU replies with noise, unreadable values or lines that were not replies"},
+             "unit replies with noise, unreadable values, or that answered nothing asked"},
             {"reconnects", reconnects_.load(), "times the PTU or the camera was opened again"},
             {"frames", frames_.load(), "camera frames received"},
             {"dropped_frames", dropped_.load(), "frames replaced by a newer one before use"},
@@ -223,39 +382,37 @@ class PtuCameraDevice {
   // Connects, initializes and configures the unit: the tighter limits, the speeds, the first
   // target (the initial position, or the newest command after a reconnection).
   void connect_ptu() {
+    PanTiltUnit& u = *unit_;
     link_.close();
     link_.open(std::chrono::milliseconds(2000));
-    ptu_.initialize();
+    u.initialize();
     sent_pan_ = sent_tilt_ = INT32_MIN;  // a unit met again gets its targets again
-    const double pr = ptu_.pan_resolution_arcsec(), tr = ptu_.tilt_resolution_arcsec();
+    const double pr = u.pan_arcsec_per_count(), tr = u.tilt_arcsec_per_count();
     const auto inward = [](double deg, double res, bool upper) {
       const double c = deg * 3600.0 / res;
       return int32_t(upper ? std::floor(c + 1e-9) : std::ceil(c - 1e-9));
     };
-    pan_lo_ = std::max(ptu_.pan_min(), inward(s_.pan_min, pr, false));
-    pan_hi_ = std::min(ptu_.pan_max(), inward(s_.pan_max, pr, true));
-    tilt_lo_ = std::max(ptu_.tilt_min(), inward(s_.tilt_min, tr, false));
-    tilt_hi_ = std::min(ptu_.tilt_max(), inward(s_.tilt_max, tr, true));
+    const int32_t want_pan_lo = inward(s_.pan_min, pr, false);
+    const int32_t want_pan_hi = inward(s_.pan_max, pr, true);
+    const int32_t want_tilt_lo = inward(s_.tilt_min, tr, false);
+    const int32_t want_tilt_hi = inward(s_.tilt_max, tr, true);
+    pan_lo_ = std::max(u.pan_min(), want_pan_lo);
+    pan_hi_ = std::min(u.pan_max(), want_pan_hi);
+    tilt_lo_ = std::max(u.tilt_min(), want_tilt_lo);
+    tilt_hi_ = std::min(u.tilt_max(), want_tilt_hi);
     if (pan_lo_ > pan_hi_ || tilt_lo_ > tilt_hi_)
-      throw std::runtime_error("the unit's limits (pan " + std::to_string(ptu_.pan_min()) + ".." +
-                               std::to_string(ptu_.pan_max()) + ", tilt " +
-                               std::to_string(ptu_.tilt_min()) + ".." + std::to_string(ptu_.tilt_max()) +
+      throw std::runtime_error("the unit's limits (pan " + std::to_string(u.pan_min()) + ".." +
+                               std::to_string(u.pan_max()) + ", tilt " +
+                               std::to_string(u.tilt_min()) + ".." + std::to_string(u.tilt_max()) +
                                " counts) do not overlap the params' limits");
-    if (ptu_.pan_min() > inward(s_.pan_min, pr, false) || ptu_.pan_max() < inward(s_.pan_max, pr, true) ||
-        ptu_.tilt_min() > inward(s_.tilt_min, tr, false) || ptu_.tilt_max() < inward(s_.tilt_max, tr, true))
+    if (u.pan_min() > want_pan_lo || u.pan_max() < want_pan_hi || u.tilt_min() > want_tilt_lo ||
+        u.tilt_max() < want_tilt_hi)
       note(limits_note_, "tighter", SACCADE_LOG_WARNING,
-           "the PTU's own limits (pan " + fmt_deg(ptu_.pan_deg(ptu_.pan_min())) + ".." +
-               fmt_deg(ptu_.pan_deg(ptu_.pan_max())) + ", tilt " +
-               fmt_deg(ptu_.tilt_deg(ptu_.tilt_min())) + ".." +
-               fmt_deg(ptu_.tilt_deg(ptu_.tilt_max())) +
+           std::string("the ") + u.kind() + "'s own limits (pan " + fmt_deg(u.pan_deg(u.pan_min())) +
+               ".." + fmt_deg(u.pan_deg(u.pan_max())) + ", tilt " +
+               fmt_deg(u.tilt_deg(u.tilt_min())) + ".." + fmt_deg(u.tilt_deg(u.tilt_max())) +
                " deg) are tighter than the params': targets are clamped to them");
-    int32_t pan_speed = ptu_.pan_counts(s_.pan_speed), tilt_speed = ptu_.tilt_counts(s_.tilt_speed);
-    try {  // the upper speeds (PU, TU): not every firmware answers them
-      pan_speed = int32_t(std::min<int64_t>(pan_speed, ptu_.query_integer("PU")));
-      tilt_speed = int32_t(std::min<int64_t>(tilt_speed, ptu_.query_integer("TU")));
-    } catch (const device::PtuError&) {
-    }
-    ptu_.set_speed_counts(pan_speed, tilt_speed);
+    u.set_speed_deg(s_.pan_speed, s_.tilt_speed);
     {
       std::lock_guard lock(mutex_);
       if (!have_wanted_) {
@@ -284,12 +441,11 @@ class PtuCameraDevice {
       pan = wanted_pan_;
       tilt = wanted_tilt_;
     }
-    const int32_t p = std::clamp(ptu_.pan_counts(pan), pan_lo_, pan_hi_);
-    const int32_t t = std::clamp(ptu_.tilt_counts(tilt), tilt_lo_, tilt_hi_);
+    const int32_t p = std::clamp(unit_->pan_counts(pan), pan_lo_, pan_hi_);
+    const int32_t t = std::clamp(unit_->tilt_counts(tilt), tilt_lo_, tilt_hi_);
     try {
-      if (p != sent_pan_) ptu_.move_pan_counts(p);
+      if (p != sent_pan_ || t != sent_tilt_) unit_->move_to(p, t, p != sent_pan_, t != sent_tilt_);
       sent_pan_ = p;
-      if (t != sent_tilt_) ptu_.move_tilt_counts(t);
       sent_tilt_ = t;
     } catch (...) {
       std::lock_guard lock(mutex_);
@@ -299,15 +455,15 @@ class PtuCameraDevice {
   }
 
   void poll() {
-    const auto [pan, tilt] = ptu_.position_counts();
+    const auto [pan, tilt] = unit_->position();
     PtuSample s;
     s.t_ns = device::steady_now_ns();
     s.pan = pan;
     s.tilt = tilt;
     s.target_pan = sent_pan_;
     s.target_tilt = sent_tilt_;
-    s.pan_deg = ptu_.pan_deg(pan);
-    s.tilt_deg = ptu_.tilt_deg(tilt);
+    s.pan_deg = unit_->pan_deg(pan);
+    s.tilt_deg = unit_->tilt_deg(tilt);
     std::lock_guard lock(mutex_);
     if (!samples_.empty()) {
       const PtuSample& prev = samples_.back();
@@ -330,17 +486,19 @@ class PtuCameraDevice {
           connect_ptu();
           connected = true;
           ++reconnects_;
-          note(ptu_note_, "ok", SACCADE_LOG_INFO, "PTU '" + s_.address + "' is back");
+          note(ptu_note_, "ok", SACCADE_LOG_INFO,
+               std::string(unit_->kind()) + " '" + s_.address + "' is back");
         }
         apply_targets();
         poll();
-        note(ptu_note_, "ok", SACCADE_LOG_INFO, "PTU '" + s_.address + "' answers again");
+        note(ptu_note_, "ok", SACCADE_LOG_INFO,
+             std::string(unit_->kind()) + " '" + s_.address + "' answers again");
         backoff.reset();
         publish_ptu_counters();
         pause(std::chrono::milliseconds(10), true);
       } catch (const device::LinkInterrupted&) {
         return;
-      } catch (const device::PtuError& e) {
+      } catch (const UnitRefused& e) {
         // Refused three times in a row (the client retries): log it, keep going.
         publish_ptu_counters();
         note(ptu_note_, "error " + e.reply, SACCADE_LOG_WARNING, e.what());
@@ -350,7 +508,8 @@ class PtuCameraDevice {
         publish_ptu_counters();
         if (stopping_) return;
         note(ptu_note_, "away", SACCADE_LOG_WARNING,
-             "PTU '" + s_.address + "' lost: " + e.what() + "; reconnecting");
+             std::string(unit_->kind()) + " '" + s_.address + "' lost: " + e.what() +
+                 "; reconnecting");
         connected = false;
         pause(backoff.next());
       }
@@ -358,9 +517,10 @@ class PtuCameraDevice {
   }
 
   void publish_ptu_counters() {
-    ptu_errors_ = ptu_.error_replies();
-    ptu_timeouts_ = ptu_.timeouts();
-    ptu_garbled_ = ptu_.bad_replies() + ptu_.discarded_lines() + ptu_.noisy_replies();
+    const PanTiltUnit::Counts c = unit_->counts();
+    ptu_errors_ = c.errors;
+    ptu_timeouts_ = c.timeouts;
+    ptu_garbled_ = c.garbled;
   }
 
   static bool is_index(const std::string& c) {
@@ -446,7 +606,7 @@ class PtuCameraDevice {
 
   PtuDeviceSettings s_;
   device::ByteLink link_;
-  device::PtuClient ptu_;
+  std::unique_ptr<PanTiltUnit> unit_;
   cv::VideoCapture capture_;
   std::thread ptu_thread_, camera_thread_;
   std::atomic<bool> stopping_{false};
@@ -509,17 +669,24 @@ class PanTilt : public Node {
         .param(Param::Path("image").doc("file: a video file or a folder of images."))
         .param(Param::Path("states").doc("file: JSON lines of the state port (jsonl_writer)."))
         .param(Param::Path("truth").doc("file: JSON lines of the truth port (jsonl_writer)."))
+        .param(Param::Enum("protocol", {"ptu", "visca"}, "ptu").doc(
+            "device: ptu (FLIR / Directed Perception ASCII) or visca (Sony VISCA cameras)."))
         .param(Param::String("address", "").doc(
-            "device: the PTU, tcp://HOST:PORT (serial-to-Ethernet adapter, `saccade emulate "
+            "device: the unit, tcp://HOST:PORT (serial-to-Ethernet adapter, `saccade emulate "
             "ptu`), a serial port /dev/ttyUSB0 or serial:/dev/ttyUSB0?baud=9600."))
+        .param(Param::Enum("visca_model", {"evi-d70", "evi-d31"}, "evi-d70").doc(
+            "device, visca: the camera model (position units, ranges, speed levels)."))
+        .param(Param::Int("visca_address", 1).range(1, 7).doc(
+            "device, visca: the camera's address on the VISCA chain."))
         .param(Param::Int("baud", 9600).range(300, 4000000).doc(
-            "device: baud rate of a serial PTU given without ?baud= (PTU-46 default 9600)."))
+            "device: baud rate of a serial unit given without ?baud= (PTU-46 and EVI default "
+            "9600)."))
         .param(Param::String("camera", "").doc(
             "device: the camera, /dev/videoN (V4L2), an index, or a URL/pipeline VideoCapture "
             "opens (an IP camera's http://.../stream.mjpg)."))
         .param(latency_param())
         .param(Param::Float("timeout", 0.5).range(0.01, 30).unit("s").doc(
-            "device: how long to wait for the PTU's reply to a command."));
+            "device: how long to wait for the unit's reply to a command."));
     return d;
   }
 
@@ -571,10 +738,13 @@ class PanTilt : public Node {
       s.camera = p.get_string("camera");
       if (s.address.empty() || s.camera.empty())
         throw std::invalid_argument(std::string(kPantilt) +
-                                    ": backend 'device' needs params 'address' (the PTU: "
+                                    ": backend 'device' needs params 'address' (the unit: "
                                     "tcp://HOST:PORT or /dev/ttyUSB0) and 'camera' (/dev/video0, "
                                     "an index, or a stream URL)");
       s.baud = int(p.get_int("baud"));
+      s.visca = p.get_enum_label("protocol") == "visca";
+      s.visca_model = *device::visca::model_named(p.get_enum_label("visca_model"));
+      s.visca_address = int(p.get_int("visca_address"));
       s.latency_s = p.get_float("latency");
       s.timeout_s = p.get_float("timeout");
       s.fps = fps_;

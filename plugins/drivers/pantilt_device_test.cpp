@@ -4,7 +4,9 @@
 // the sim render at the same pan/tilt up to JPEG error, every injected fault (garbage, cut and
 // late replies, error replies, a dropped connection, a camera stream ending) is survived and
 // counted, the node returns TRY_AGAIN while the devices are silent and stops promptly while
-// blocked on them, and a unit or camera that cannot be opened gives one clear line.
+// blocked on them, and a unit or camera that cannot be opened gives one clear line. The same
+// against the emulator's VISCA camera (an EVI-D70): targets in its 0.075° units, the image, the
+// faults.
 #include "test_scene.hpp"
 
 #include "device/ptu_protocol.hpp"
@@ -196,8 +198,8 @@ std::optional<Sample> next_sample(NodeInstance& node, std::vector<std::vector<Pa
 // Runs the node until the state says it stands still at (pan, tilt) within one count.
 std::optional<Sample> run_until_at(NodeInstance& node, double pan, double tilt,
                                    std::vector<Sample>* seen = nullptr,
-                                   std::chrono::milliseconds wait = std::chrono::milliseconds(6000)) {
-  const double count = saccade::device::kPtu46ArcsecPerCount / 3600.0;
+                                   std::chrono::milliseconds wait = std::chrono::milliseconds(6000),
+                                   double count = saccade::device::kPtu46ArcsecPerCount / 3600.0) {
   const auto until = std::chrono::steady_clock::now() + wait;
   while (std::chrono::steady_clock::now() < until) {
     auto s = next_sample(node, {{}}, std::chrono::milliseconds(1000));
@@ -222,6 +224,18 @@ double mean_abs_diff(const cv::Mat& a, const cv::Mat& b) {
   cv::absdiff(a, b, d);
   const cv::Scalar m = cv::mean(d);
   return (m[0] + m[1] + m[2]) / 3.0;
+}
+
+// Once at rest, the frame after next is the sim render at the same pose up to JPEG error, and
+// not any image: the one at the start pose differs from the render by much more.
+void check_still_image(NodeInstance& node, const cv::Mat& start_image, const cv::Mat& sim_image) {
+  auto still = next_sample(node, {{}});
+  still = next_sample(node, {{}});
+  REQUIRE(still);
+  const double diff = mean_abs_diff(still->image, sim_image);
+  INFO("mean absolute difference to the sim render: " << diff);
+  CHECK(diff < 3.0);
+  CHECK(mean_abs_diff(start_image, sim_image) > 3.0);
 }
 
 int64_t pantilt_steady_ns() {
@@ -301,15 +315,7 @@ TEST_CASE("pantilt device: targets reached in counts as the sim backend reaches 
   // Timestamps increase.
   for (size_t k = 1; k < seen.size(); ++k) CHECK(seen[k].timestamp_ns > seen[k - 1].timestamp_ns);
 
-  // The image once at rest: the sim render at the same pose, up to JPEG error.
-  auto still = next_sample(*node, {{}});
-  still = next_sample(*node, {{}});
-  REQUIRE(still);
-  const double diff = mean_abs_diff(still->image, sim_image);
-  INFO("mean absolute difference to the sim render: " << diff);
-  CHECK(diff < 3.0);
-  // ... and not any image: the one at pan 0 differs from it by much more.
-  CHECK(mean_abs_diff(s->image, sim_image) > 3.0);
+  check_still_image(*node, s->image, sim_image);
 
   // A command beyond the limits: clamped (warning), the unit stops at its limit count.
   std::vector<std::vector<PacketRef>> far(1);
@@ -504,4 +510,104 @@ TEST_CASE("pantilt device: while the devices are silent the node returns TRY_AGA
   CHECK(stop_s < 3.0);  // bounded by the camera's 1 s read timeout, not by the device
   emulator.thaw();
   emulator.stop();
+}
+
+TEST_CASE("pantilt device: a VISCA camera (emulated EVI-D70) reaches its targets in its own units "
+          "and survives the faults") {
+  const fs::path dir = scratch_dir("pantilt_device_visca");
+  const std::string scene = write_static_scene(dir);
+  const double unit = 0.075;  // deg per EVI-D70 position unit
+  const auto steady = std::chrono::milliseconds(6000);
+
+  // The sim backend's image at the pose the camera reaches.
+  Harness sim_harness;
+  auto sim = sim_harness.make(kNode, {{"scene", scene}, {"noise", "false"}, {"end", "2"},
+                                      {"width", "160"}, {"height", "120"}, {"fps", "20"},
+                                      {"pan_speed", "60"}, {"tilt_speed", "60"}});
+  std::vector<std::vector<PacketRef>> first(1);
+  // -133 units = -9.975°, where the camera ends for -10° (the nearest unit).
+  first[0].push_back(make_command(sim_harness, 30.0f, float(-133 * unit)));
+  auto r = sim->process(first, 0);
+  for (int k = 0; k < 20; ++k) r = sim->process({{}}, 0);
+  const cv::Mat sim_image = mat_of(r.outputs[kImagePort]).clone();
+
+  {
+    Emulator emulator({"--protocol", "visca", "--camera-listen", "tcp://127.0.0.1:0", "--scene",
+                       scene, "--no-noise", "--width", "160", "--height", "120", "--fps", "20"});
+    Harness h;
+    auto node = h.make(kNode, {{"backend", "device"}, {"protocol", "visca"},
+                               {"address", emulator.address()}, {"camera", emulator.camera_url()},
+                               {"width", "160"}, {"height", "120"}, {"fps", "20"},
+                               {"pan_speed", "60"}, {"tilt_speed", "60"}});
+    auto s = next_sample(*node, {{}});
+    REQUIRE(s);
+    CHECK(s->pan == 0.0f);
+    CHECK(s->tilt == 0.0f);
+    // The EVI-D70 tilts −30°..+90°: tighter than the default tilt_min −47°, said once.
+    int tighter = 0;
+    for (const auto& line : h.logs) tighter += contains(line, "VISCA camera's own limits") ? 1 : 0;
+    CHECK(tighter == 1);
+
+    std::vector<std::vector<PacketRef>> go(1);
+    go[0].push_back(make_command(h, 30.0f, -10.0f));
+    REQUIRE(next_sample(*node, go));
+    std::vector<Sample> seen;
+    auto at = run_until_at(*node, 30.0, -10.0, &seen, steady, unit);
+    REQUIRE(at);
+    // In the camera's units (hand-computed): 30° = 400, −10° → −133 (−9.975°).
+    CHECK(std::lround(at->pan / unit) == 400);
+    CHECK(std::lround(at->tilt / unit) == -133);
+    bool midway = false;
+    for (const Sample& m : seen) midway = midway || (m.moving == 1.0f && m.pan > 1.0f && m.pan < 29.0f);
+    CHECK(midway);
+    check_still_image(*node, s->image, sim_image);
+    // A new target while the camera moves: the move under way is canceled, the new one reached.
+    std::vector<std::vector<PacketRef>> there(1), back(1);
+    there[0].push_back(make_command(h, -30.0f, 0.0f));
+    back[0].push_back(make_command(h, 10.0f, 5.0f));
+    REQUIRE(next_sample(*node, there));
+    REQUIRE(next_sample(*node, back));
+    CHECK(run_until_at(*node, 10.0, std::lround(5.0 / unit) * unit, nullptr, steady, unit));
+    const auto c = counters_of(*node);
+    CHECK(c.at("ptu_errors") == 0);
+    CHECK(c.at("reconnects") == 0);
+    node->stop();
+    CHECK(contains(emulator.stop(), "faults injected"));
+  }
+  {
+    Emulator emulator({"--protocol", "visca", "--camera-listen", "tcp://127.0.0.1:0", "--scene",
+                       scene, "--no-noise", "--width", "64", "--height", "48", "--fps", "25",
+                       "--garbage", "0.03", "--late", "0.02", "--late-ms", "300",
+                       "--error-reply", "0.03", "--seed", "12"});
+    Harness h;
+    auto node = h.make(kNode, {{"backend", "device"}, {"protocol", "visca"},
+                               {"address", emulator.address()}, {"camera", emulator.camera_url()},
+                               {"width", "64"}, {"height", "48"}, {"pan_speed", "90"},
+                               {"tilt_speed", "90"}, {"timeout", "0.15"}});
+    REQUIRE(next_sample(*node, {{}}));
+    const float targets[][2] = {{20, 5}, {-20, -5}, {10, 10}, {0, 0}};
+    std::map<std::string, uint64_t> c;
+    const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+    for (int round = 0; std::chrono::steady_clock::now() < until; ++round) {
+      const auto& t = targets[round % 4];
+      CAPTURE(t[0]);
+      std::vector<std::vector<PacketRef>> go(1);
+      go[0].push_back(make_command(h, t[0], t[1]));
+      REQUIRE(next_sample(*node, go));
+      CHECK(run_until_at(*node, std::lround(t[0] / unit) * unit, std::lround(t[1] / unit) * unit,
+                         nullptr, steady, unit));
+      c = counters_of(*node);
+      if (round >= 3 && c["ptu_errors"] > 0 && c["ptu_timeouts"] > 0 && c["ptu_garbled"] > 0) break;
+    }
+    node->stop();
+    const std::string summary = emulator.stop();
+    INFO("emulator: " << summary);
+    INFO("node: ptu_errors " << c["ptu_errors"] << ", ptu_timeouts " << c["ptu_timeouts"]
+                             << ", ptu_garbled " << c["ptu_garbled"]);
+    for (const char* fault : {"garbage", "late", "error_reply"})
+      CHECK(Emulator::fault_count(summary, fault) > 0);
+    CHECK(c["ptu_errors"] > 0);    // "command buffer full"
+    CHECK(c["ptu_timeouts"] > 0);  // late answers
+    CHECK(c["ptu_garbled"] > 0);   // garbage, stray late answers
+  }
 }

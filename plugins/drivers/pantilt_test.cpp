@@ -120,7 +120,7 @@ TEST_CASE("pantilt: bad commands, limits and the device backend give clear error
   const fs::path dir = scratch_dir("pantilt_errors");
   Harness h;
   CHECK(contains(h.create_error(kPantiltId, {{"backend", "device"}}),
-                 "backend 'device' needs params 'address' (the PTU"));
+                 "backend 'device' needs params 'address' (the unit"));
   const std::string scene = write_test_scene(dir);
   CHECK(contains(h.create_error(kPantiltId, {{"scene", scene}, {"pan_min", "10"}, {"pan_max", "0"}}),
                  "must not exceed"));

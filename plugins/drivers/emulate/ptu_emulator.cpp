@@ -4,11 +4,13 @@
 // out-of-range targets and unknown commands, echo and verbose/terse feedback — and the camera on
 // it: the simulator's view at the unit's current pan and tilt, served as an MJPEG-over-HTTP
 // stream (multipart/x-mixed-replace, as IP cameras serve it), which OpenCV's VideoCapture opens
-// through FFmpeg like any IP camera.
+// through FFmpeg like any IP camera. With --protocol visca the unit is a Sony EVI-D70 speaking
+// VISCA instead (ViscaSession).
 #include "emulators.hpp"
 #include "serve.hpp"
 
 #include "../device/ptu_protocol.hpp"
+#include "../device/visca.hpp"
 
 #include "saccade/sim/render.hpp"
 #include "saccade/sim/scene.hpp"
@@ -33,6 +35,7 @@ using Clock = std::chrono::steady_clock;
 
 struct PtuEmulatorOptions {
   ServeOptions serve;
+  std::string protocol = "ptu";  // or "visca"
   std::string camera_listen;
   std::string scene;
   int64_t seed = -1;
@@ -276,6 +279,116 @@ class PtuSession {
   std::optional<int32_t> pending_pan_, pending_tilt_;  // slaved mode: applied by A or I
 };
 
+// --- the VISCA session -----------------------------------------------------------------------
+
+// One controller's session with a VISCA camera at address 1, the unit's axes in the model's
+// position units (pan negated: VISCA's pan is positive to the right). It answers AddressSet and
+// IF_Clear (broadcasts), the pan-tilt drive to an absolute position (acknowledged on a socket,
+// completed on arrival; a new one cancels the move under way, whose socket gets "canceled"),
+// pan-tilt home and the position inquiry; a command of another shape gets a syntax error, a
+// target beyond the model's range "command not executable". Faults: the generic ones, and
+// --error-reply P (a command answered "command buffer full").
+class ViscaSession {
+ public:
+  ViscaSession(Unit& unit, Connection& connection, const device::visca::Model& model)
+      : unit_(unit), c_(connection), m_(model) {}
+
+  void run() {
+    uint8_t buffer[256];
+    for (;;) {
+      const auto wait = std::chrono::milliseconds(executing_ ? 2 : 200);
+      const size_t n = c_.read_some(buffer, sizeof buffer, wait);
+      splitter_.feed(buffer, n);
+      while (auto packet = splitter_.next()) handle(*packet);
+      complete_on_arrival();
+    }
+  }
+
+ private:
+  static constexpr int kCamera = 1;
+
+  void send(const std::vector<uint8_t>& bytes) { c_.reply(bytes); }
+
+  void handle(const std::vector<uint8_t>& packet) {
+    namespace v = device::visca;
+    const auto command = v::parse_command(packet);
+    if (!command) return;
+    const std::vector<uint8_t>& m = command->message;
+    if (command->camera == v::kBroadcast) {
+      if (m == std::vector<uint8_t>{0x30, 0x01}) return send({0x88, 0x30, 0x02, 0xFF});
+      if (m == std::vector<uint8_t>{0x01, 0x00, 0x01}) {
+        executing_ = 0;  // the buffers emptied: the move under way completes unannounced
+        return send({0x88, 0x01, 0x00, 0x01, 0xFF});
+      }
+      return;
+    }
+    if (command->camera != kCamera) return;  // for another camera on the chain
+    if (c_.faults().roll(Fault::error_reply)) return send(v::encode_error(kCamera, 0, v::kErrorBufferFull));
+    if (m.size() >= 3 && m[0] == 0x01 && m[1] == 0x06 && m[2] == 0x02) {
+      if (m.size() != 13) return send(v::encode_error(kCamera, 0, v::kErrorMessageLength));
+      const int pan_level = m[3], tilt_level = m[4];
+      const auto pan = v::read_nibbles(&m[5]), tilt = v::read_nibbles(&m[9]);
+      if (pan_level < 1 || pan_level > m_.pan_levels || tilt_level < 1 ||
+          tilt_level > m_.tilt_levels || !pan || !tilt)
+        return send(v::encode_error(kCamera, 0, v::kErrorSyntax));
+      if (*pan < m_.pan_min || *pan > m_.pan_max || *tilt < m_.tilt_min || *tilt > m_.tilt_max)
+        return send(v::encode_error(kCamera, 0, v::kErrorNotExecutable));
+      pan_level_ = pan_level;
+      tilt_level_ = tilt_level;
+      return start_move(-*pan, *tilt);
+    }
+    if (m == std::vector<uint8_t>{0x01, 0x06, 0x04}) return start_move(0, 0);
+    if (m == std::vector<uint8_t>{0x09, 0x06, 0x12}) {
+      const auto [pan, tilt] =
+          unit_.with_axes([](Axis& p, Axis& t) { return std::pair{p.counts(), t.counts()}; });
+      return send(v::encode_position(kCamera, int16_t(-pan), int16_t(tilt)));
+    }
+    send(v::encode_error(kCamera, 0, v::kErrorSyntax));
+  }
+
+  // Speed levels as proportional to the model's top speeds, in counts per second.
+  int32_t counts_per_second(int level, int levels, double max_speed) const {
+    const double deg_per_s = max_speed * level / levels;
+    return std::max(1, int32_t(std::lround(deg_per_s * 3600.0 / unit_.resolution())));
+  }
+
+  void start_move(int32_t pan, int32_t tilt) {
+    namespace v = device::visca;
+    int socket = 1;
+    if (executing_) {
+      send(v::encode_error(kCamera, executing_, v::kErrorCanceled));
+      socket = 3 - executing_;
+    }
+    send(v::encode_ack(kCamera, socket));
+    const int32_t pan_speed = counts_per_second(pan_level_, m_.pan_levels, m_.pan_max_speed);
+    const int32_t tilt_speed = counts_per_second(tilt_level_, m_.tilt_levels, m_.tilt_max_speed);
+    unit_.with_axes([&](Axis& p, Axis& t) {
+      p.target = pan;
+      t.target = tilt;
+      p.speed = pan_speed;
+      t.speed = tilt_speed;
+      return 0;
+    });
+    executing_ = socket;
+  }
+
+  void complete_on_arrival() {
+    if (!executing_) return;
+    const bool arrived = unit_.with_axes(
+        [](Axis& p, Axis& t) { return p.counts() == p.target && t.counts() == t.target; });
+    if (!arrived) return;
+    send(device::visca::encode_completion(kCamera, executing_));
+    executing_ = 0;
+  }
+
+  Unit& unit_;
+  Connection& c_;
+  device::visca::Model m_;
+  device::visca::PacketSplitter splitter_;
+  int executing_ = 0;  // the socket of the move under way, 0 = none
+  int pan_level_ = 1, tilt_level_ = 1;
+};
+
 // --- the camera ------------------------------------------------------------------------------
 
 class Camera {
@@ -375,8 +488,14 @@ void add_ptu_command(CLI::App& app) {
       "--camera-listen, the simulated camera on it as an MJPEG-over-HTTP stream");
   add_serve_options(*command, o->serve);
   add_fault_option(*command, o->serve, Fault::error_reply,
-                   "Probability per command of an error reply ('! Illegal Command Argument') "
-                   "instead of executing it");
+                   "Probability per command of an error reply ('! Illegal Command Argument'; "
+                   "visca: 'command buffer full') instead of executing it");
+  command->add_option("--protocol", o->protocol,
+                      "The unit's protocol: ptu (PTU-46, ASCII) or visca (a Sony EVI-D70 at "
+                      "address 1, whose units, ranges and speeds replace --resolution, the "
+                      "limits and the speeds)")
+      ->check(CLI::IsMember({"ptu", "visca"}))
+      ->capture_default_str();
   command->add_option("--camera-listen", o->camera_listen,
                       "Serve the camera at the unit's pan/tilt as MJPEG over HTTP here "
                       "(tcp://127.0.0.1:0); needs --scene");
@@ -408,7 +527,24 @@ void add_ptu_command(CLI::App& app) {
       ->default_val(60)->check(CLI::PositiveNumber);
   command->add_option("--max-speed", o->max_speed, "Upper speed limit of both axes, deg/s")
       ->default_val(300)->check(CLI::PositiveNumber);
-  command->callback([o] {
+  command->callback([o, command] {
+    const device::visca::Model& model = device::visca::evi_d70();
+    if (o->protocol == "visca") {
+      for (const char* flag : {"--resolution", "--pan-min", "--pan-max", "--tilt-min",
+                               "--tilt-max", "--speed", "--max-speed"})
+        if (command->count(flag))
+          throw std::invalid_argument(std::string("ptu: ") + flag +
+                                      " does not apply to --protocol visca (the EVI-D70's own)");
+      o->resolution = model.pan_deg_per_unit * 3600.0;  // both axes of the EVI-D70
+      // A quarter count beyond the model's range, so that the unit's inward rounding lands on
+      // the model's own end counts whatever the float rounding.
+      o->pan_min = (model.pan_min - 0.25) * model.pan_deg_per_unit;
+      o->pan_max = (model.pan_max + 0.25) * model.pan_deg_per_unit;
+      o->tilt_min = (model.tilt_min - 0.25) * model.tilt_deg_per_unit;
+      o->tilt_max = (model.tilt_max + 0.25) * model.tilt_deg_per_unit;
+      o->max_speed = model.pan_max_speed;
+      o->speed = model.pan_max_speed / 2;
+    }
     if (o->pan_min > o->pan_max || o->tilt_min > o->tilt_max)
       throw std::invalid_argument("ptu: --pan-min/--tilt-min must not exceed --pan-max/--tilt-max");
     if (!o->camera_listen.empty() && o->scene.empty())
@@ -417,8 +553,15 @@ void add_ptu_command(CLI::App& app) {
     Faults faults(o->serve.faults);
     Faults camera_faults(FaultSettings{});  // the stream is not a reply path: no faults on it
     std::vector<Service> services;
+    const bool visca = o->protocol == "visca";
     services.push_back(Service{o->serve.listen, "",
-                               [&unit](Connection& c) { PtuSession(unit, c).run(); }, nullptr});
+                               [&unit, &model, visca](Connection& c) {
+                                 if (visca)
+                                   ViscaSession(unit, c, model).run();
+                                 else
+                                   PtuSession(unit, c).run();
+                               },
+                               nullptr});
     std::unique_ptr<Camera> camera;
     if (!o->camera_listen.empty()) {
       camera = std::make_unique<Camera>(*o, unit);
