@@ -1,9 +1,9 @@
 # The pan-tilt camera with `backend: device`: a FLIR / Directed Perception PTU over its ASCII
 # protocol and a camera through OpenCV VideoCapture. Without the hardware, the PTU emulator
-# stands in for both — a PTU-46 on loopback port 4000 and the simulated living room seen from its
+# stands in for both — a PTU-46 on loopback port 4000 and the simulated apartment seen from its
 # camera, streamed as MJPEG over HTTP on port 4001:
 #   saccade emulate ptu --listen tcp://127.0.0.1:4000 --camera-listen tcp://127.0.0.1:4001 \
-#       --scene configs/scenes/living_room.yaml --width 640 --height 480 --fps 30 --ignore-stdin &
+#       --scene configs/scenes/apartment.yaml --width 640 --height 480 --fps 30 --ignore-stdin &
 #   saccade run configs/examples/pantilt_device.yaml --frames 150 --out out/pantilt_device
 # writes out/pantilt_device/pantilt_device.avi (the camera) and state.jsonl (pan, tilt, speeds,
 # moving per frame) and prints the driver's counters after the profile. The unit turns to
