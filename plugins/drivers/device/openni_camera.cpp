@@ -15,6 +15,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cstdio>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
@@ -319,6 +320,18 @@ void OpenNiCamera::run() {
                             (!d.has_depth || (d.depth_frames_in_file > 0 && d.depth_read >= d.depth_frames_in_file));
       const bool silent = double(now - d.last_frame_ns) > options_.silence_s * 1e9;
       if (d.file && !options_.loop && (all_read || silent)) {
+        // A player that falls silent before the end: say so, or the run just ends short.
+        if (!all_read) {
+          char wait[32];
+          std::snprintf(wait, sizeof wait, "%g", options_.silence_s);
+          log_(SACCADE_LOG_WARNING,
+               options_.who + ": recording '" + options_.uri + "' gave no frame for " + wait +
+                   " s after " +
+                   std::to_string(d.color_read) + " of " + std::to_string(d.color_frames_in_file) +
+                   " color and " + std::to_string(d.depth_read) + " of " +
+                   std::to_string(d.depth_frames_in_file) +
+                   " depth frames (OpenNI2's player stopped): ending it there");
+        }
         if (have_color_ || have_depth_) ++unpaired_;
         have_color_ = have_depth_ = false;
         end_ = true;
