@@ -5,7 +5,7 @@
 // exact request bodies, refusals, sFA, scans and strays during a request, timeouts, drain).
 #include "sick_cola.hpp"
 
-#include "loopback_server.hpp"
+#include "scripted_device.hpp"
 
 #include <doctest/doctest.h>
 
@@ -446,44 +446,10 @@ TEST_CASE("cola scan: the encoder writes the listing's order; round trip with th
 
 namespace {
 
-// A scripted scanner on a loopback port: the session gets each request body (and its index)
-// and answers through the connection; the bodies received are kept.
-struct ScriptedScanner {
-  using Answer = std::function<void(saccade::device::Connection&, const std::string&, int)>;
-  saccade::device::Faults faults{saccade::device::FaultSettings{}};
-  saccade::device::LoopbackServer server{"tcp://127.0.0.1:0", faults};
-  std::thread thread;
-  std::mutex mutex;
-  std::vector<std::string> received;
-
-  explicit ScriptedScanner(Answer answer) {
-    thread = std::thread([this, answer] {
-      server.run([this, answer](saccade::device::Connection& c) {
-        FrameSplitter splitter;
-        uint8_t buffer[512];
-        for (;;) {
-          splitter.feed(buffer, c.read_some(buffer, sizeof buffer, 100ms));
-          while (auto f = splitter.next()) {
-            int k;
-            {
-              std::lock_guard lock(mutex);
-              k = int(received.size());
-              received.push_back(f->body);
-            }
-            answer(c, f->body, k);
-          }
-        }
-      });
-    });
-  }
-  ~ScriptedScanner() {
-    server.stop();
-    thread.join();
-  }
-  std::vector<std::string> requests() {
-    std::lock_guard lock(mutex);
-    return received;
-  }
+// A scanner played from a script: `answer` gets each request body (and its index).
+struct ScriptedScanner : saccade::device::ScriptedDevice<FrameSplitter, std::string> {
+  explicit ScriptedScanner(Answer answer)
+      : ScriptedDevice(std::move(answer), [](const Frame& f) { return f.body; }) {}
 };
 
 void answer(saccade::device::Connection& c, std::string_view body) { c.reply(frame(body)); }
@@ -548,7 +514,7 @@ TEST_CASE("cola client: a setup sequence sends the listing's request bodies") {
   std::vector<std::string> sent;
   for (const auto& step : script) sent.push_back(step.first);
   sent.push_back("sRN SCdevicestate");
-  CHECK(scanner.requests() == sent);
+  CHECK(scanner.received() == sent);
   CHECK(client.timeouts() == 0);
   CHECK(client.errors() == 0);
   CHECK(client.stray_telegrams() == 0);
@@ -608,7 +574,7 @@ TEST_CASE("cola client: refusals, sFA and unreadable answers name request, addre
                        doctest::Contains("answered 'sRA LMPscancfg 9C4 0': no sector"),
                        ColaBadReply);
   CHECK(client.timeouts() == 0);
-  CHECK(scanner.requests().size() == 8);  // each answered at the first try
+  CHECK(scanner.received().size() == 8);  // each answered at the first try
 }
 
 TEST_CASE("cola client: a scan before the answer is kept, a stray counted, silence times out") {
@@ -640,7 +606,7 @@ TEST_CASE("cola client: a scan before the answer is kept, a stray counted, silen
   CHECK_THROWS_WITH_AS(client.device_state(), doctest::Contains(expected.c_str()), ColaTimeout);
   CHECK(std::chrono::steady_clock::now() - start >= 600ms);
   CHECK(client.timeouts() == 3);
-  CHECK(scanner.requests().size() == 4);
+  CHECK(scanner.received().size() == 4);
 }
 
 TEST_CASE("cola client: set_scan_config's status is named; drain drops pending scans") {

@@ -6,7 +6,7 @@
 // a late answer after a resend, drain).
 #include "visca.hpp"
 
-#include "loopback_server.hpp"
+#include "scripted_device.hpp"
 
 #include <doctest/doctest.h>
 
@@ -53,44 +53,10 @@ Reply reply_of(const Bytes& packet) {
   return *r;
 }
 
-// A camera played from a script: `answer` gets each packet the controller sent (and its index)
-// and replies through the connection; the packets received are kept.
-struct ScriptedCamera {
-  using Answer = std::function<void(Connection&, const Bytes&, int)>;
-  saccade::device::Faults faults{saccade::device::FaultSettings{}};
-  saccade::device::LoopbackServer server{"tcp://127.0.0.1:0", faults};
-  std::thread thread;
-  std::mutex mutex;
-  std::vector<Bytes> received;
-
-  explicit ScriptedCamera(Answer answer) {
-    thread = std::thread([this, answer] {
-      server.run([this, answer](Connection& c) {
-        PacketSplitter splitter;
-        uint8_t buffer[256];
-        for (;;) {
-          splitter.feed(buffer, c.read_some(buffer, sizeof buffer, 100ms));
-          while (auto p = splitter.next()) {
-            int k;
-            {
-              std::lock_guard lock(mutex);
-              k = int(received.size());
-              received.push_back(*p);
-            }
-            answer(c, *p, k);
-          }
-        }
-      });
-    });
-  }
-  ~ScriptedCamera() {
-    server.stop();
-    thread.join();
-  }
-  std::vector<Bytes> commands() {
-    std::lock_guard lock(mutex);
-    return received;
-  }
+// A camera played from a script: `answer` gets each packet the controller sent (and its index).
+struct ScriptedCamera : saccade::device::ScriptedDevice<PacketSplitter, Bytes> {
+  explicit ScriptedCamera(Answer answer)
+      : ScriptedDevice(std::move(answer), [](const Bytes& packet) { return packet; }) {}
 };
 
 // A chain of `cameras` answering AddressSet and IF_Clear as the manuals show.
@@ -481,7 +447,7 @@ TEST_CASE("visca client: initialize with one camera; a chain without the client'
 
   ViscaClient client(link, 1, 300ms, 1);
   client.initialize();
-  CHECK(camera.commands() ==
+  CHECK(camera.received() ==
         std::vector<Bytes>{{0x88, 0x30, 0x01, 0xFF}, {0x88, 0x01, 0x00, 0x01, 0xFF}});
   CHECK(client.completions() == 1);
   CHECK(client.stray_replies() == 1);
@@ -494,7 +460,7 @@ TEST_CASE("visca client: initialize with one camera; a chain without the client'
                                ": the chain has 1 camera, none at address 2 (AddressSet '88 30 "
                                "01 FF' answered '88 30 02 FF')";
   CHECK_THROWS_WITH_AS(second.initialize(), expected.c_str(), std::runtime_error);
-  CHECK(camera.commands().size() == 3);
+  CHECK(camera.received().size() == 3);
 }
 
 TEST_CASE("visca client: a chain of two initializes camera 2; an address reply of 0 cameras") {
@@ -512,7 +478,7 @@ TEST_CASE("visca client: a chain of two initializes camera 2; an address reply o
   CHECK_THROWS_WITH_AS(client.initialize(),
                        doctest::Contains("the chain has 0 cameras, none at address 2"),
                        std::runtime_error);
-  CHECK(camera.commands() == std::vector<Bytes>{{0x88, 0x30, 0x01, 0xFF},
+  CHECK(camera.received() == std::vector<Bytes>{{0x88, 0x30, 0x01, 0xFF},
                                                 {0x88, 0x01, 0x00, 0x01, 0xFF},
                                                 {0x88, 0x30, 0x01, 0xFF}});
 }
@@ -559,9 +525,9 @@ TEST_CASE("visca client: move_to returns the socket; earlier completion and canc
         std::string::npos);
   CHECK(client.error_replies() == 2);
   CHECK(client.timeouts() == 0);
-  CHECK(camera.commands() == std::vector<Bytes>{first, refused, full});  // a refusal: no resend
+  CHECK(camera.received() == std::vector<Bytes>{first, refused, full});  // a refusal: no resend
   CHECK_THROWS_AS(client.move_to(0, 1, 0, 0), std::invalid_argument);
-  CHECK(camera.commands().size() == 3);
+  CHECK(camera.received().size() == 3);
 }
 
 TEST_CASE("visca client: position reads the inquiry's answer; silence times out every attempt") {
@@ -597,7 +563,7 @@ TEST_CASE("visca client: position reads the inquiry's answer; silence times out 
   CHECK_THROWS_WITH_AS(client.position(), doctest::Contains(expected.c_str()), ViscaTimeout);
   CHECK(std::chrono::steady_clock::now() - start >= 300ms);
   CHECK(client.timeouts() == 3);
-  CHECK(camera.commands().size() == 5);  // 1 + 1 + 3 sends
+  CHECK(camera.received().size() == 5);  // 1 + 1 + 3 sends
   CHECK(client.error_replies() == 1);
   CHECK(client.stray_replies() == 2);
 }
@@ -618,7 +584,7 @@ TEST_CASE("visca client: a late answer after a resend does not answer the next i
   CHECK(client.position() == std::pair<int16_t, int16_t>{30, -40});
   CHECK(client.stray_replies() == 1);  // the answer of the other send
   CHECK(client.timeouts() == 1);
-  CHECK(camera.commands().size() == 3);
+  CHECK(camera.received().size() == 3);
 }
 
 TEST_CASE("visca client: drain drops what arrives without counting it") {
