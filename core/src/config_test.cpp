@@ -309,6 +309,16 @@ nodes:
     CHECK(problems[4].message == "--set 'blend=3': expected node.param=value");
     CHECK(problems[0].where.line == 0);  // from the command line, not the file
   }
+  SUBCASE("a name cut short is completed when one candidate begins with it") {
+    // "wei" is 4 edits from "weights", beyond the typo bound of 2 for 3 letters; "al" is too
+    // short to complete.
+    const auto problems = problems_of(kTwoNodes, with_registry({"blend.wei=[0,1]", "blend.al=0"}));
+    INFO(all_text(problems));
+    REQUIRE(problems.size() == 2);
+    CHECK(problems[0].message ==
+          "--set 'blend.wei=[0,1]': node 'blend': unknown param 'wei' (did you mean 'weights'?)");
+    CHECK(problems[1].message.find("unknown param 'al'; known params: ") != std::string::npos);
+  }
 }
 
 TEST_CASE("config: malformed YAML gives one diagnostic at yaml-cpp's position") {

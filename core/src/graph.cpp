@@ -145,18 +145,29 @@ std::string trigger_of(const GraphSpec& graph, const NodeSpec& node) {
 namespace detail {
 
 std::string closest(const std::string& word, const std::vector<std::string>& candidates) {
-  std::string lowered = word;
-  for (char& c : lowered) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  std::string best;
-  size_t best_distance = std::max<size_t>(2, word.size() / 3) + 1;
+  const auto lower = [](std::string t) {
+    for (char& c : t) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    return t;
+  };
+  const std::string lowered = lower(word);
+  std::string best, extended;
+  size_t best_distance = std::max<size_t>(2, word.size() / 3) + 1, extensions = 0;
   for (const auto& c : candidates) {
     if (c == word) continue;
-    const size_t d = edit_distance(lowered, c);
+    const std::string candidate = lower(c);
+    const size_t d = edit_distance(lowered, candidate);
     if (d < best_distance) {
       best_distance = d;
       best = c;
     }
+    if (lowered.size() >= 3 && candidate.size() > lowered.size() &&
+        candidate.compare(0, lowered.size(), lowered) == 0) {
+      extended = c;
+      ++extensions;
+    }
   }
+  // A word cut short ("satur" for "saturate") is farther than the typo bound, yet as plain.
+  if (best.empty() && extensions == 1) return extended;
   return best;
 }
 

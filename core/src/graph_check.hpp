@@ -14,8 +14,9 @@ namespace saccade::host::detail {
 // port checks of edges that touch it.
 std::vector<Diagnostic> check_graph_impl(const GraphSpec& graph, bool report_unbound);
 
-// The candidate closest to `word` by edit distance, or "" when none is close enough to be a
-// plausible typo. Shared by every "did you mean" of the loader and the graph check.
+// The candidate closest to `word` by edit distance, ignoring case, or "" when none is close
+// enough to be a plausible typo; failing that, the one candidate that `word` (3 characters or
+// more) begins. Shared by every "did you mean" of the loader, the graph check and the params.
 std::string closest(const std::string& word, const std::vector<std::string>& candidates);
 
 // " (did you mean 'x'?)" or "".

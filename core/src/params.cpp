@@ -4,6 +4,7 @@
 #include <saccade/host/library.hpp>
 #include <saccade/host/params.hpp>
 
+#include "graph_check.hpp"
 #include "param_detail.hpp"
 
 #include <algorithm>
@@ -178,18 +179,13 @@ int ParamValues::index_of(const std::string& name) const {
 std::string ParamValues::unknown_param(const std::string& name) const {
   std::string message = "unknown param '" + name + "'";
   if (slots_.empty()) return message + "; " + (d_ && d_->id ? d_->id : "this node") + " has no params";
-  std::string best;
-  size_t best_distance = std::max<size_t>(2, name.size() / 3) + 1;
   std::string known;
+  std::vector<std::string> names;
   for (size_t k = 0; k < slots_.size(); ++k) {
-    const std::string candidate = d_->params[k]->name;
-    known += (k ? ", " : "") + candidate;
-    size_t distance = edit_distance(lower(name), candidate);
-    if (distance < best_distance) {
-      best_distance = distance;
-      best = candidate;
-    }
+    names.push_back(d_->params[k]->name);
+    known += (k ? ", " : "") + names.back();
   }
+  const std::string best = detail::closest(name, names);
   if (!best.empty()) return message + " (did you mean '" + best + "'?)";
   return message + "; known params: " + known;
 }
@@ -327,15 +323,8 @@ std::string ParamValues::set_value(const std::string& name, const saccade_value_
           if (label == p.enum_labels[i]) found = i;
         if (found < 0) {
           std::string message = where + ": '" + label + "' is not one of: " + allowed;
-          std::string best;
-          size_t best_distance = std::max<size_t>(2, label.size() / 3) + 1;
-          for (uint32_t i = 0; i < p.enum_count; ++i) {
-            size_t dist = edit_distance(lower(label), lower(p.enum_labels[i]));
-            if (dist < best_distance) {
-              best_distance = dist;
-              best = p.enum_labels[i];
-            }
-          }
+          std::vector<std::string> labels(p.enum_labels, p.enum_labels + p.enum_count);
+          const std::string best = detail::closest(label, labels);
           if (!best.empty()) message += " (did you mean '" + best + "'?)";
           return message;
         }
