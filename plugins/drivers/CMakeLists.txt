@@ -41,6 +41,21 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/emulate/main.cpp)
   install(TARGETS saccade-emulate RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
 
+if(BUILD_TESTING AND TARGET saccade-emulate)
+  # Emulator flags that do not apply to the protocol asked for are refused, naming the flag.
+  function(_saccade_emulate_refused name message)
+    add_test(NAME ${name} COMMAND saccade-emulate ${ARGN})
+    set_tests_properties(${name} PROPERTIES PASS_REGULAR_EXPRESSION "${message}"
+                         FAIL_REGULAR_EXPRESSION "listening on")
+  endfunction()
+  _saccade_emulate_refused(emulate.cola_refuses_corrupt_crc
+      "--corrupt-crc does not apply to --protocol cola"
+      sick --protocol cola --corrupt-crc 0.1 --scene ${CMAKE_SOURCE_DIR}/configs/scenes/office_corridor.yaml)
+  _saccade_emulate_refused(emulate.visca_refuses_resolution
+      "--resolution does not apply to --protocol visca"
+      ptu --protocol visca --resolution 100)
+endif()
+
 if(BUILD_TESTING)
   file(GLOB _driver_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
   file(GLOB _device_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/device/*_test.cpp)

@@ -121,10 +121,17 @@ class PanTiltUnit {
   virtual void initialize() = 0;
   virtual double pan_arcsec_per_count() const = 0;
   virtual double tilt_arcsec_per_count() const = 0;
-  virtual int32_t pan_counts(double deg) const = 0;
-  virtual int32_t tilt_counts(double deg) const = 0;
-  virtual double pan_deg(int32_t counts) const = 0;
-  virtual double tilt_deg(int32_t counts) const = 0;
+  // Degrees to the nearest count and back, at the unit's resolution.
+  int32_t pan_counts(double deg) const {
+    return device::ptu_counts_from_deg(deg, pan_arcsec_per_count());
+  }
+  int32_t tilt_counts(double deg) const {
+    return device::ptu_counts_from_deg(deg, tilt_arcsec_per_count());
+  }
+  double pan_deg(int32_t c) const { return device::ptu_deg_from_counts(c, pan_arcsec_per_count()); }
+  double tilt_deg(int32_t c) const {
+    return device::ptu_deg_from_counts(c, tilt_arcsec_per_count());
+  }
   virtual int32_t pan_min() const = 0;
   virtual int32_t pan_max() const = 0;
   virtual int32_t tilt_min() const = 0;
@@ -147,10 +154,6 @@ class PtuUnit : public PanTiltUnit {
   void initialize() override { refusals([&] { ptu_.initialize(); }); }
   double pan_arcsec_per_count() const override { return ptu_.pan_resolution_arcsec(); }
   double tilt_arcsec_per_count() const override { return ptu_.tilt_resolution_arcsec(); }
-  int32_t pan_counts(double deg) const override { return ptu_.pan_counts(deg); }
-  int32_t tilt_counts(double deg) const override { return ptu_.tilt_counts(deg); }
-  double pan_deg(int32_t c) const override { return ptu_.pan_deg(c); }
-  double tilt_deg(int32_t c) const override { return ptu_.tilt_deg(c); }
   int32_t pan_min() const override { return ptu_.pan_min(); }
   int32_t pan_max() const override { return ptu_.pan_max(); }
   int32_t tilt_min() const override { return ptu_.tilt_min(); }
@@ -200,14 +203,6 @@ class ViscaUnit : public PanTiltUnit {
   // VISCA's pan is positive to the right: counts here are its positions negated.
   double pan_arcsec_per_count() const override { return m_.pan_deg_per_unit * 3600.0; }
   double tilt_arcsec_per_count() const override { return m_.tilt_deg_per_unit * 3600.0; }
-  int32_t pan_counts(double deg) const override {
-    return int32_t(std::lround(deg / m_.pan_deg_per_unit));
-  }
-  int32_t tilt_counts(double deg) const override {
-    return int32_t(std::lround(deg / m_.tilt_deg_per_unit));
-  }
-  double pan_deg(int32_t c) const override { return c * m_.pan_deg_per_unit; }
-  double tilt_deg(int32_t c) const override { return c * m_.tilt_deg_per_unit; }
   int32_t pan_min() const override { return -m_.pan_max; }
   int32_t pan_max() const override { return -m_.pan_min; }
   int32_t tilt_min() const override { return m_.tilt_min; }
@@ -408,8 +403,8 @@ class PtuCameraDevice {
     if (u.pan_min() > want_pan_lo || u.pan_max() < want_pan_hi || u.tilt_min() > want_tilt_lo ||
         u.tilt_max() < want_tilt_hi)
       note(limits_note_, "tighter", SACCADE_LOG_WARNING,
-           std::string("the ") + u.kind() + "'s own limits (pan " + fmt_deg(u.pan_deg(u.pan_min())) +
-               ".." + fmt_deg(u.pan_deg(u.pan_max())) + ", tilt " +
+           std::string("the ") + u.kind() + "'s own limits (pan " +
+               fmt_deg(u.pan_deg(u.pan_min())) + ".." + fmt_deg(u.pan_deg(u.pan_max())) + ", tilt " +
                fmt_deg(u.tilt_deg(u.tilt_min())) + ".." + fmt_deg(u.tilt_deg(u.tilt_max())) +
                " deg) are tighter than the params': targets are clamped to them");
     u.set_speed_deg(s_.pan_speed, s_.tilt_speed);

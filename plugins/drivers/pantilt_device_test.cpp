@@ -558,7 +558,8 @@ TEST_CASE("pantilt device: a VISCA camera (emulated EVI-D70) reaches its targets
     CHECK(std::lround(at->pan / unit) == 400);
     CHECK(std::lround(at->tilt / unit) == -133);
     bool midway = false;
-    for (const Sample& m : seen) midway = midway || (m.moving == 1.0f && m.pan > 1.0f && m.pan < 29.0f);
+    for (const Sample& m : seen)
+      midway = midway || (m.moving == 1.0f && m.pan > 1.0f && m.pan < 29.0f);
     CHECK(midway);
     check_still_image(*node, s->image, sim_image);
     // A new target while the camera moves: the move under way is canceled, the new one reached.

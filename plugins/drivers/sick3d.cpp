@@ -530,11 +530,11 @@ class Sick3d : public Node {
     cola_.emplace(*lms_link_, milliseconds(1000), 3);
     cola_->set_streaming(false);  // from an earlier session, maybe
     cola_->login();
-    const uint32_t resolution = uint32_t(std::lround(1800000.0 / (scanner_.points - 1)));
+    const uint32_t resolution = cola::resolution_for_readings(scanner_.points);
     const cola::ColaClient::ScanConfig field = cola_->scan_config();
     cola_->set_scan_config(uint32_t(std::lround(scan_frequency_ * 100)), resolution, field.start,
                            field.stop);
-    cola_->set_output_range(resolution, 0, 1800000);
+    cola_->set_output_range(resolution, cola::kFrontStart, cola::kFrontStop);
     try {
       cola_->set_data_content(true);
       reflectance_ok_ = true;
@@ -555,7 +555,6 @@ class Sick3d : public Node {
                                              : " is not ready after 30 s (SCdevicestate 0)"));
       std::this_thread::sleep_for(milliseconds(100));
     }
-    cola_resolution_ = resolution;
     cola_->set_streaming(true);
     sync_counters();
   }
@@ -689,7 +688,8 @@ class Sick3d : public Node {
       return slice;
     }
     const cola::Channel* dist = s->data.channel("DIST1");
-    if (!dist || dist->start_angle != 0 || dist->step != cola_resolution_) {
+    if (!dist || dist->start_angle != cola::kFrontStart ||
+        dist->step != cola::resolution_for_readings(scanner_.points)) {
       slice.verdict = Slice::Verdict::malformed;
       return slice;
     }
@@ -779,7 +779,6 @@ class Sick3d : public Node {
   std::unique_ptr<device::ByteLink> lms_link_, tilt_link_;
   bool cola_protocol_ = false;
   double scan_frequency_ = 25;
-  uint32_t cola_resolution_ = 0;  // 1/10000 degree, as set
   std::optional<device::lms2xx::LmsClient> lms_;  // reader thread only (and start)
   std::optional<device::cola::ColaClient> cola_;  // the same, for CoLa-A
   std::optional<device::PtuClient> ptu_;

@@ -41,6 +41,14 @@ inline constexpr size_t kMaxBody = 65536;
 inline constexpr int kAuthorizedClient = 3;
 inline constexpr const char* kAuthorizedClientHash = "F4724744";
 
+// The half circle in front, 0° (the scanner's right) to 180°, in 1/10000 degree.
+inline constexpr int32_t kFrontStart = 0, kFrontStop = 1800000;
+// The angular step, in 1/10000 degree, of `readings` readings over the half circle in front
+// (181 → 10000, 361 → 5000, 721 → 2500).
+inline uint32_t resolution_for_readings(int readings) {
+  return uint32_t((kFrontStop - kFrontStart) / (readings - 1));
+}
+
 // --- framing -----------------------------------------------------------------------------------
 
 // STX body ETX. Throws std::invalid_argument when the body holds STX or ETX or exceeds kMaxBody.

@@ -323,7 +323,8 @@ class ViscaSession {
       return;
     }
     if (command->camera != kCamera) return;  // for another camera on the chain
-    if (c_.faults().roll(Fault::error_reply)) return send(v::encode_error(kCamera, 0, v::kErrorBufferFull));
+    if (c_.faults().roll(Fault::error_reply))
+      return send(v::encode_error(kCamera, 0, v::kErrorBufferFull));
     if (m.size() >= 3 && m[0] == 0x01 && m[1] == 0x06 && m[2] == 0x02) {
       if (m.size() != 13) return send(v::encode_error(kCamera, 0, v::kErrorMessageLength));
       const int pan_level = m[3], tilt_level = m[4];

@@ -440,7 +440,7 @@ class ColaScannerSession {
   ColaScannerSession(Connection& connection, TiltAxis& axis, SliceRenderer& renderer,
                      const SickEmulatorOptions& options)
       : c_(connection), axis_(axis), renderer_(renderer),
-        resolution_(uint32_t(std::lround(1800000.0 / (options.points - 1)))),
+        resolution_(device::cola::resolution_for_readings(options.points)),
         period_(std::chrono::duration_cast<Clock::duration>(
             std::chrono::duration<double>(1.0 / options.slice_rate))) {}
 
@@ -464,8 +464,8 @@ class ColaScannerSession {
   }
 
  private:
-  static constexpr int32_t kFieldStart = -450000, kFieldStop = 2250000;  // the LMS1xx's field
-  static constexpr int32_t kSeenStart = 0, kSeenStop = 1800000;          // what is rendered
+  static constexpr int32_t kFieldStart = -450000, kFieldStop = 2250000;  // the LMS1xx's field;
+  // what it renders is the half circle in front, cola::kFrontStart..kFrontStop
 
   void answer(const std::string& body) { c_.reply(device::cola::frame(body)); }
   void error(int code) { answer("sFA " + device::cola::to_hex(code)); }
@@ -521,7 +521,7 @@ class ColaScannerSession {
                    a = number(4, 32, true), b = number(5, 32, true);
         if (t.size() != 6 || !sectors || !r || !a || !b) return error(5);
         // The simulated scanner sees the half circle in front, at the scan's resolution.
-        if (*sectors != 1 || *r != resolution_ || *a != kSeenStart || *b != kSeenStop)
+        if (*sectors != 1 || *r != resolution_ || *a != cola::kFrontStart || *b != cola::kFrontStop)
           return error(4);
         return answer("sWA LMPoutputRange");
       }
@@ -553,7 +553,7 @@ class ColaScannerSession {
 
   void send_scan(const char* type, double tilt_deg) {
     namespace cola = device::cola;
-    const int points = int((kSeenStop - kSeenStart) / resolution_) + 1;
+    const int points = int((cola::kFrontStop - cola::kFrontStart) / resolution_) + 1;
     std::vector<float> range, reflectance;
     renderer_.render(tilt_deg * std::numbers::pi / 180.0, points, scan_counter_, range,
                      reflectance);
@@ -570,7 +570,7 @@ class ColaScannerSession {
     scan.measurement_frequency = uint32_t(frequency_ / 100.0 * (3600000.0 / resolution_) / 100.0);
     if (type == std::string_view("sSN") && c_.faults().roll(Fault::error_reply))
       scan.device_status = 1;
-    cola::Channel dist{"DIST1", 1.0f, 0.0f, kSeenStart, uint16_t(resolution_), {}};
+    cola::Channel dist{"DIST1", 1.0f, 0.0f, cola::kFrontStart, uint16_t(resolution_), {}};
     dist.raw.reserve(range.size());
     // mm at scale 1; 0 = no echo, as beyond the 16 bits' 65.535 m.
     for (float r : range) {
@@ -579,7 +579,7 @@ class ColaScannerSession {
     }
     scan.channels16.push_back(std::move(dist));
     if (remission_) {
-      cola::Channel rssi{"RSSI1", 1.0f, 0.0f, kSeenStart, uint16_t(resolution_), {}};
+      cola::Channel rssi{"RSSI1", 1.0f, 0.0f, cola::kFrontStart, uint16_t(resolution_), {}};
       const double full = remission_16bit_ ? 65535.0 : 255.0;
       for (float f : reflectance)
         rssi.raw.push_back(uint32_t(std::clamp(std::lround(double(f) * full), 0L, long(full))));
