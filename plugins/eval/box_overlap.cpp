@@ -27,7 +27,9 @@
 // Summary, logged and written as JSON to `summary` on stop (when set): frame counts (all,
 // counted, empty, false alarm, missed, both), micro averages (Σtp/Σdet, Σtp/Σtruth, their F;
 // null when a sum is 0) and the sums of the areas, macro averages (mean over counted frames
-// of the per-frame precision, recall and f — the paper's "mean precision"), and the params.
+// of the per-frame precision, recall and f — the paper's "mean precision" — and f_of_means,
+// the F of the mean precision and recall, which is how the paper's F column reads), and the
+// params.
 // The sums run from start (or reset) to stop.
 // Params:
 //   truth_label     string (default "person"): truth objects kept; "" = every label
@@ -321,6 +323,14 @@ class BoxOverlap : public Node {
     macro["precision"] = ratio(sum_precision_, double(frames_counted_));
     macro["recall"] = ratio(sum_recall_, double(frames_counted_));
     macro["f"] = ratio(sum_f_, double(frames_counted_));
+    // Ratajczak et al.'s Table II gives F as the F of its mean precision and recall (it exceeds
+    // a mean of per-frame F-measures, which concavity bounds), so both are reported.
+    if (frames_counted_ > 0) {
+      const double p = sum_precision_ / frames_counted_, r = sum_recall_ / frames_counted_;
+      macro["f_of_means"] = p + r > 0 ? 2 * p * r / (p + r) : 0.0;
+    } else {
+      macro["f_of_means"] = nullptr;
+    }
     json s;
     s["node"] = "saccade.eval.box_overlap";
     s["frames"] = frames_;

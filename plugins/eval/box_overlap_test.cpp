@@ -135,6 +135,7 @@ TEST_CASE("box_overlap: summary JSON with micro and macro averages") {
   CHECK(s["macro"]["precision"].get<double>() == doctest::Approx(0.25 / 3));
   CHECK(s["macro"]["recall"].get<double>() == doctest::Approx(0.25 / 3));
   CHECK(s["macro"]["f"].get<double>() == doctest::Approx(0.25 / 3));
+  CHECK(s["macro"]["f_of_means"].get<double>() == doctest::Approx(0.25 / 3));
   CHECK(s["truth_label"] == "person");
   CHECK(s["empty_frames"] == "skip");
   bool logged = false;
@@ -150,6 +151,23 @@ TEST_CASE("box_overlap: summary JSON with micro and macro averages") {
   CHECK(empty["frames"] == 0);
   CHECK(empty["micro"]["precision"].is_null());
   CHECK(empty["macro"]["f"].is_null());
+  CHECK(empty["macro"]["f_of_means"].is_null());
+}
+
+TEST_CASE("box_overlap: the F of the mean precision and recall is not the mean of the F") {
+  const fs::path file = scratch_dir("f_of_means") / "summary.json";
+  Harness h;
+  auto node = h.make(kBoxOverlapId, {{"summary", file.string()}});
+  score(h, *node, {found(0, 0, 10, 10)}, {person(0, 0, 10, 20)});  // P 1, R 1/2, F 2/3
+  score(h, *node, {found(0, 0, 10, 20)}, {person(0, 0, 10, 10)});  // P 1/2, R 1, F 2/3
+  node->stop();
+  std::ifstream in(file);
+  REQUIRE(in);
+  const nlohmann::json s = nlohmann::json::parse(in);
+  CHECK(s["macro"]["precision"].get<double>() == doctest::Approx(0.75));
+  CHECK(s["macro"]["recall"].get<double>() == doctest::Approx(0.75));
+  CHECK(s["macro"]["f"].get<double>() == doctest::Approx(2.0 / 3));
+  CHECK(s["macro"]["f_of_means"].get<double>() == doctest::Approx(0.75));
 }
 
 TEST_CASE("box_overlap: a summary path that cannot be written is an error naming it") {

@@ -24,10 +24,10 @@ if(TARGET saccade AND TARGET saccade_drivers AND TARGET saccade_io AND TARGET sa
                    $<TARGET_FILE:saccade> ${CMAKE_CURRENT_BINARY_DIR}/ratajczak2016_table2.md
                    --quick)
   # Disabled (listed by ctest as "Not Run (Disabled)") until the model reaches the paper's
-  # figures: it currently measures precision 0.51, F 0.37 against modal truth boxes
+  # figures: it currently measures precision 0.51, F 0.42 against modal truth boxes
   # (docs/systems.md §1: misses in frames without motion or speech cap the mean precision at
   # 0.709 even for perfect boxes, and the boxes cover 53 % of the person on the hits; with
-  # people who never stop moving, eval/ratajczak2016_active/, P 0.69, F 0.47). Run it
+  # people who never stop moving, eval/ratajczak2016_active/, P 0.69, F 0.53). Run it
   # by hand: ctest --preset release -R ratajczak2016_eval, after removing DISABLED.
   set_tests_properties(systems.ratajczak2016_eval PROPERTIES TIMEOUT 900 LABELS systems
                        DISABLED TRUE)

@@ -80,6 +80,12 @@ ROWS = [
 ]
 PAPER_PRECISION = 0.77
 PAPER_F = 0.66
+# How the paper's F column is read: each of its twelve cells is within 1 point of the harmonic
+# mean of the precision and recall beside it but one, "+ Coarse motion" with the decision (66
+# against 64.2), which is above it. A mean of per-frame (or per-video)
+# F-measures is never above the harmonic mean of the mean precision and recall (F is concave in
+# (P, R)), and on our set it is 3-6 points below. So the paper's F is the F of its mean
+# precision and recall, and so is ours; the mean of the per-frame F is printed beside it.
 # The row checked against the paper's figures: the system config unchanged, every scene.
 ACCEPTANCE_ROW = "Full model, all scenes"
 
@@ -238,36 +244,49 @@ def scene_seed(scene):
     fail(f"{SCENE_DIR / scene}.yaml: give the scene (or its base) a seed of its own")
 
 
+def f_of(p, r):
+    """The F-measure of a precision and a recall: their harmonic mean (0 when both are 0)."""
+    if math.isnan(p) or math.isnan(r):
+        return float("nan")
+    return 2 * p * r / (p + r) if p + r > 0 else 0.0
+
+
+def mean(values):
+    values = list(values)
+    return sum(values) / len(values) if values else float("nan")
+
+
 def aggregate(frames):
-    """Macro (mean over counted frames) and micro (area sums) precision, recall, F."""
+    """Macro (mean over counted frames) and micro (area sums) precision, recall, F.
+
+    Every F is the harmonic mean of the precision and recall beside it, as in the paper's
+    Table II (see "How the paper's F column is read" above); `frame_f` keeps the mean of the per-frame F-measures."""
     counted = [f for f in frames if f[6] >= 0.5]
-    n = len(counted)
-    macro = tuple(sum(f[i] for f in counted) / n if n else float("nan") for i in range(3))
+    p, r = mean(f[0] for f in counted), mean(f[1] for f in counted)
+    macro = (p, r, f_of(p, r))
     tp, det, truth = (sum(f[i] for f in frames) for i in (3, 4, 5))
     p = tp / det if det else float("nan")
     r = tp / truth if truth else float("nan")
-    micro = (p, r, 2 * p * r / (p + r) if p + r > 0 else 0.0)
+    micro = (p, r, f_of(p, r))
     # Another reading of "mean precision": precision averaged over the frames with a detection
     # only, recall over the frames with a person in view only (a miss then costs recall, not
-    # precision; a false alarm costs precision); F of each frame with both, else 0.
-    with_det = [f for f in frames if f[4] > 0]
-    with_truth = [f for f in frames if f[5] > 0]
-    either = [f for f in frames if f[4] > 0 or f[5] > 0]
-    defined = (sum(f[0] for f in with_det) / len(with_det) if with_det else float("nan"),
-               sum(f[1] for f in with_truth) / len(with_truth) if with_truth else float("nan"),
-               sum(f[2] for f in either) / len(either) if either else float("nan"))
+    # precision; a false alarm costs precision).
+    p = mean(f[0] for f in frames if f[4] > 0)
+    r = mean(f[1] for f in frames if f[5] > 0)
+    defined = (p, r, f_of(p, r))
     # Where the means come from: counted frames with both boxes and a person (hits), with a
     # person and no box (misses), with boxes and nobody (false alarms); P, R, F over the hits.
     hits = [f for f in frames if f[4] > 0 and f[5] > 0]
+    p, r = mean(f[0] for f in hits), mean(f[1] for f in hits)
     composition = {
         "hits": len(hits),
         "misses": sum(1 for f in frames if f[4] <= 0 and f[5] > 0),
         "false_alarms": sum(1 for f in frames if f[4] > 0 and f[5] <= 0),
-        "on_hits": tuple(sum(f[i] for f in hits) / len(hits) if hits else float("nan")
-                         for i in range(3)),
+        "on_hits": (p, r, f_of(p, r)),
     }
-    return {"macro": macro, "micro": micro, "defined": defined, "counted": n,
-            "frames": len(frames), "composition": composition}
+    return {"macro": macro, "frame_f": mean(f[2] for f in counted), "micro": micro,
+            "defined": defined, "counted": len(counted), "frames": len(frames),
+            "composition": composition}
 
 
 def pct(x):
@@ -435,11 +454,12 @@ def score(outputs, args, seeds_of):
     pathlib.Path(args.table).write_text(text)
     print(text)
 
-    precision, _, f_measure = results[(ACCEPTANCE_ROW, "yes")]["macro"]
+    accepted = results[(ACCEPTANCE_ROW, "yes")]
+    precision, _, f_measure = accepted["macro"]
     ok = precision >= PAPER_PRECISION and f_measure >= PAPER_F
     print(f"{ACCEPTANCE_ROW}, decision yes: precision {precision:.3f} (paper {PAPER_PRECISION}), "
-          f"F-measure {f_measure:.3f} (paper {PAPER_F}): "
-          f"{'reaches' if ok else 'MISSES'} the paper's figures")
+          f"F-measure {f_measure:.3f} (paper {PAPER_F}; the mean of the per-frame F-measures: "
+          f"{accepted['frame_f']:.3f}): {'reaches' if ok else 'MISSES'} the paper's figures")
     # What no boxes can change: a frame with a person in which the decision kept no box scores
     # 0, so perfect boxes in the others give at most hits / (hits + misses) for P, R and F.
     c = results[(ACCEPTANCE_ROW, "yes")]["composition"]
@@ -459,7 +479,8 @@ def table_markdown(results, detections, frames, seeds_of, quick):
         f"Table II on the simulated evaluation set: {len(seeds_of)} scenes × "
         f"{'1 seed' if quick else '2 seeds'} ({n_runs} runs, {n_frames} frames; the sound rows: "
         f"the {sum(1 for _, s in SCENES if s)} scenes with speech). Mean over frames of the "
-        "per-frame pixel-area precision, recall and F-measure (%), ours (paper's Table II). "
+        "per-frame pixel-area precision and recall, and the F-measure of the two means (%), "
+        "ours (paper's Table II). "
         "Decision yes: boxes only in frames where a fine motion or a sound was detected.",
         "",
         "| Stage | Precision yes | Precision no | Recall yes | Recall no | F yes | F no |",
@@ -472,6 +493,9 @@ def table_markdown(results, detections, frames, seeds_of, quick):
                 ours = pct(results[(label, kind)]["macro"][i])
                 cells.append(f"{ours} ({paper[i][j]})" if paper[i] else ours)
         lines.append(f"| {label} | " + " | ".join(cells) + " |")
+    lines += ["", "The mean of the per-frame F-measures instead, decision yes / no: " +
+              ", ".join(f"{label} {pct(results[(label, 'yes')]['frame_f'])} / "
+                        f"{pct(results[(label, 'no')]['frame_f'])}" for label, *_ in ROWS) + "."]
     lines += ["", "Frames counted in the means (a frame with neither a detection nor a person "
               "in view is not counted), decision yes / no: " +
               ", ".join(f"{label} {results[(label, 'yes')]['counted']} / "
@@ -485,7 +509,7 @@ def table_markdown(results, detections, frames, seeds_of, quick):
         lines.append(f"| {label} | {cells[0]} | {cells[1]} |")
 
     lines += ["", "Precision averaged over the frames with a detection only, recall over the "
-              "frames with a person in view only, F over the frames with either (%):", "",
+              "frames with a person in view only, F of the two (%):", "",
               "| Stage | decision yes | decision no |", "| --- | --- | --- |"]
     for label, *_ in ROWS:
         cells = [" / ".join(pct(x) for x in results[(label, kind)]["defined"])
