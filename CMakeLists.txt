@@ -20,6 +20,17 @@ if(SACCADE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined -g1)
   add_link_options(-fsanitize=address,undefined)
 endif()
+# ThreadSanitizer (the tsan preset): the host's worker pool and the validator's concurrent
+# instances. Not combinable with AddressSanitizer, hence an option of its own.
+option(SACCADE_SANITIZE_THREAD "Build with ThreadSanitizer" OFF)
+if(SACCADE_SANITIZE_THREAD)
+  if(SACCADE_SANITIZE)
+    message(FATAL_ERROR "SACCADE_SANITIZE (ASan + UBSan) and SACCADE_SANITIZE_THREAD (TSan) "
+                        "cannot be combined; configure one build tree for each")
+  endif()
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer -O1 -g1)
+  add_link_options(-fsanitize=thread)
+endif()
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)

@@ -334,10 +334,12 @@ TEST_CASE("sick3d device: every injected fault is survived and counted") {
       {{"--corrupt-crc", "0.02"}, "corrupt_crc", {"bad_crc"}},
       {{"--error-reply", "0.02"}, "error_reply", {"status_errors", "nak"}},
       {{"--late", "0.003", "--late-ms", "700"}, "late", {"timeouts"}},
+      {{"--wrong-layout", "0.02"}, "wrong_layout", {"malformed"}},
       {{"--garbage", "0.05"}, "garbage", {"garbage_bytes"}, "cola"},
       {{"--truncate", "0.02"}, "truncate", {"truncated"}, "cola"},
       {{"--error-reply", "0.02"}, "error_reply", {"status_errors"}, "cola"},
       {{"--late", "0.003", "--late-ms", "1200"}, "late", {"timeouts"}, "cola"},
+      {{"--wrong-layout", "0.02"}, "wrong_layout", {"malformed"}, "cola"},
   };
   for (const Case& c : cases) {
     CAPTURE(c.flags[0]);

@@ -54,6 +54,7 @@ const char* fault_name(Fault fault) {
     case Fault::disconnect: return "disconnect";
     case Fault::corrupt_crc: return "corrupt_crc";
     case Fault::error_reply: return "error_reply";
+    case Fault::wrong_layout: return "wrong_layout";
   }
   return "unknown";
 }
@@ -68,6 +69,7 @@ bool Faults::roll(Fault fault) {
     case Fault::late: probability = settings_.late; break;
     case Fault::corrupt_crc: probability = settings_.corrupt_crc; break;
     case Fault::error_reply: probability = settings_.error_reply; break;
+    case Fault::wrong_layout: probability = settings_.wrong_layout; break;
     case Fault::disconnect: return false;
   }
   if (probability <= 0) return false;  // no draw: a fault that is off leaves the others' dice alone

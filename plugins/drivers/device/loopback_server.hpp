@@ -21,9 +21,9 @@
 
 namespace saccade::device {
 
-enum class Fault { garbage, truncate, late, disconnect, corrupt_crc, error_reply };
-inline constexpr size_t kFaultKinds = 6;
-// "garbage", "truncate", "late", "disconnect", "corrupt_crc", "error_reply".
+enum class Fault { garbage, truncate, late, disconnect, corrupt_crc, error_reply, wrong_layout };
+inline constexpr size_t kFaultKinds = 7;
+// "garbage", "truncate", "late", "disconnect", "corrupt_crc", "error_reply", "wrong_layout".
 const char* fault_name(Fault fault);
 
 struct FaultSettings {
@@ -35,6 +35,7 @@ struct FaultSettings {
   int down_ms = 1000;        // after a drop, connections are refused (tcp) or input ignored (pty)
   double corrupt_crc = 0;    // protocol-specific, rolled by the protocol code
   double error_reply = 0;    // protocol-specific, rolled by the protocol code
+  double wrong_layout = 0;   // protocol-specific: a well-formed reply that does not fit the request
   uint64_t seed = 1;
 };
 
@@ -53,7 +54,8 @@ class Faults {
   const FaultSettings& settings() const { return settings_; }
   void count_reply();  // every reply sent through Connection::reply
   uint64_t replies() const;
-  // "faults injected: garbage 2, truncate 0, late 1, disconnect 1, corrupt_crc 0, error_reply 0"
+  // "faults injected: garbage 2, truncate 0, late 1, disconnect 1, corrupt_crc 0, error_reply 0,
+  // wrong_layout 0"
   std::string summary() const;
 
  private:

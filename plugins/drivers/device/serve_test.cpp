@@ -116,7 +116,7 @@ TEST_CASE("serve: a line echo over tcp without faults") {
   CHECK(running.faults.replies() == 2);
   CHECK(running.faults.summary() ==
         "faults injected: garbage 0, truncate 0, late 0, disconnect 0, corrupt_crc 0, "
-        "error_reply 0");
+        "error_reply 0, wrong_layout 0");
 }
 
 TEST_CASE("serve: garbage comes before the reply, 1-8 bytes, the same for the same seed") {
@@ -358,7 +358,7 @@ TEST_CASE("serve: saccade emulate echo prints where it listens and, at the end o
   REQUIRE(summary);
   CHECK(*summary ==
         "faults injected: garbage 0, truncate 0, late 1, disconnect 0, corrupt_crc 0, "
-        "error_reply 0 (replies 1, connections 1)");
+        "error_reply 0, wrong_layout 0 (replies 1, connections 1)");
   CHECK(emulator.wait() == 0);
 }
 

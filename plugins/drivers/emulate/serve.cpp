@@ -109,6 +109,7 @@ void add_fault_option(CLI::App& command, ServeOptions& options, Fault fault,
                       const std::string& description) {
   double* target = fault == Fault::corrupt_crc   ? &options.faults.corrupt_crc
                    : fault == Fault::error_reply ? &options.faults.error_reply
+                   : fault == Fault::wrong_layout ? &options.faults.wrong_layout
                    : fault == Fault::garbage     ? &options.faults.garbage
                    : fault == Fault::truncate    ? &options.faults.truncate
                    : fault == Fault::late        ? &options.faults.late

@@ -12,7 +12,8 @@
 // duration), or fixed by --scene-time (a still scene, to compare with a sim scan); slices stream at
 // --slice-rate. Faults: the generic ones of serve.hpp on the scanner
 // port, and --corrupt-crc P (a telegram's CRC damaged), --error-reply P (a request answered with
-// NAK, a streamed telegram sent with status "error, implausible measured values").
+// NAK, a streamed telegram sent with status "error, implausible measured values"),
+// --wrong-layout P (a streamed slice with one reading fewer, its telegram well-formed).
 #include "emulators.hpp"
 #include "serve.hpp"
 
@@ -381,10 +382,13 @@ class ScannerSession {
     render(sweep_start_tilt_, range, reflectance);
     uint8_t status = lms::kStatusOk;
     if (c_.faults().roll(Fault::error_reply)) status = lms::kStatusError | lms::kStatusImplausible;
+    const bool wrong_layout = c_.faults().roll(Fault::wrong_layout);
+    if (wrong_layout) range.pop_back();
     std::vector<uint8_t> bytes;
     if (streaming_ == Stream::ranges) {
       bytes = lms::encode_measured_values(range, {}, status);
     } else if (first_ == 1 && last_ == points_) {
+      if (wrong_layout) reflectance.pop_back();
       bytes = lms::encode_measured_values(range, reflectance, status);
     } else {
       // Only the requested subrange carries reflectance; ranges are sent for every reading.
@@ -433,8 +437,9 @@ class ScannerSession {
 // unknown command type sFA C, unreadable arguments sFA 5. Streamed scans go out at
 // --slice-rate whatever scan frequency is set (a test should not wait for a real 25 Hz), each
 // rendered at the tilt the axis had when the previous one was sent, like the LMS 2xx session.
-// Faults: the generic ones, and --error-reply P (a streamed scan sent with device status 1,
-// error); CoLa-A has no checksum.
+// Faults: the generic ones, --error-reply P (a streamed scan sent with device status 1, error)
+// and --wrong-layout P (a streamed scan whose channels start one step right of 0°); CoLa-A has
+// no checksum.
 class ColaScannerSession {
  public:
   ColaScannerSession(Connection& connection, TiltAxis& axis, SliceRenderer& renderer,
@@ -570,7 +575,12 @@ class ColaScannerSession {
     scan.measurement_frequency = uint32_t(frequency_ / 100.0 * (3600000.0 / resolution_) / 100.0);
     if (type == std::string_view("sSN") && c_.faults().roll(Fault::error_reply))
       scan.device_status = 1;
-    cola::Channel dist{"DIST1", 1.0f, 0.0f, cola::kFrontStart, uint16_t(resolution_), {}};
+    // A wrong layout: the same readings said to start one step later, as from a scanner whose
+    // output range was set by another host.
+    const int32_t start = type == std::string_view("sSN") && c_.faults().roll(Fault::wrong_layout)
+                              ? cola::kFrontStart + int32_t(resolution_)
+                              : cola::kFrontStart;
+    cola::Channel dist{"DIST1", 1.0f, 0.0f, start, uint16_t(resolution_), {}};
     dist.raw.reserve(range.size());
     // mm at scale 1; 0 = no echo, as beyond the 16 bits' 65.535 m.
     for (float r : range) {
@@ -579,7 +589,7 @@ class ColaScannerSession {
     }
     scan.channels16.push_back(std::move(dist));
     if (remission_) {
-      cola::Channel rssi{"RSSI1", 1.0f, 0.0f, cola::kFrontStart, uint16_t(resolution_), {}};
+      cola::Channel rssi{"RSSI1", 1.0f, 0.0f, start, uint16_t(resolution_), {}};
       const double full = remission_16bit_ ? 65535.0 : 255.0;
       for (float f : reflectance)
         rssi.raw.push_back(uint32_t(std::clamp(std::lround(double(f) * full), 0L, long(full))));
@@ -625,6 +635,10 @@ void add_sick_command(CLI::App& app) {
   add_fault_option(*command, o->serve, Fault::error_reply,
                    "Probability per request of a NAK, per streamed telegram of an error status "
                    "(cola: per streamed scan of device status 1, error)");
+  add_fault_option(*command, o->serve, Fault::wrong_layout,
+                   "Probability per streamed slice of a well-formed telegram that does not fit "
+                   "the settings: one reading fewer (cola: channels starting one step right of "
+                   "0°)");
   command->add_option("--protocol", o->protocol,
                       "The scanner's protocol: lms2xx (binary telegrams) or cola (CoLa-A, "
                       "LMS1xx/5xx)")
