@@ -5,6 +5,8 @@
 #include "graph_run.hpp"
 #include "verbs.hpp"
 
+#include <saccade/host/cli_checks.hpp>
+
 #include <algorithm>
 #include <cstdio>
 #include <iostream>
@@ -42,12 +44,12 @@ void add_bench_verb(CLI::App& app) {
       ->allow_extra_args(false);
   cmd->add_option("-n,--frames", opts->frames, "Source ticks per repetition (fewer if the sources end)")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(cli_checks::whole_number(1));
   cmd->add_option("-r,--repeat", opts->repeat, "Timed repetitions, after one discarded warm-up run")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(cli_checks::whole_number(1, UINT32_MAX));
   cmd->add_option("-j,--threads", opts->threads, "Worker threads (default: the config's 'threads')")
-      ->check(CLI::PositiveNumber);
+      ->check(cli_checks::whole_number(1, 1024));
   cmd->add_option("-o,--out", opts->out, "Directory for the sinks' outputs (as for 'saccade run')");
   cmd->footer(
       "Always replay mode. The node instances are created once; before each repetition they are "

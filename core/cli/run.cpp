@@ -7,6 +7,8 @@
 #include "graph_run.hpp"
 #include "verbs.hpp"
 
+#include <saccade/host/cli_checks.hpp>
+
 #include <signal.h>
 #include <unistd.h>
 
@@ -124,12 +126,12 @@ void add_run_verb(CLI::App& app) {
   cmd->add_option("-s,--set", opts->sets, "Override a param: NODE.PARAM=VALUE (repeatable)")
       ->allow_extra_args(false);
   cmd->add_option("-n,--frames", opts->frames, "Stop after N source ticks (default: end of stream)")
-      ->check(CLI::PositiveNumber);
+      ->check(cli_checks::whole_number(1));
   cmd->add_option("-o,--out", opts->out,
                   "Directory for the sinks' outputs: relative path params of sink nodes are taken "
                   "relative to DIR (created if missing) instead of the config's directory");
   cmd->add_option("-j,--threads", opts->threads, "Worker threads (default: the config's 'threads')")
-      ->check(CLI::PositiveNumber);
+      ->check(cli_checks::whole_number(1, 1024));
   cmd->add_option("--mode", opts->mode, "replay (lossless, deterministic) or live (real time, drops)")
       ->check(CLI::IsMember({"replay", "live"}));
   cmd->add_flag("-q,--quiet", opts->quiet, "No progress line and no profile table");

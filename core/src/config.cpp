@@ -544,6 +544,10 @@ LoadedConfig load_config_string(const std::string& yaml, const std::string& file
 }
 
 LoadedConfig load_config(const fs::path& file, const LoadOptions& opts) {
+  std::error_code dir_ec;
+  if (fs::is_directory(file, dir_ec))  // an ifstream opens a directory and reads nothing
+    throw ConfigError({{SourceLocation{file.string(), 0, 0},
+                        "is a directory; give the config file (a .yaml) inside it"}});
   std::ifstream in(file, std::ios::binary);
   if (!in) {
     std::error_code ec;

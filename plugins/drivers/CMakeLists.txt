@@ -38,6 +38,8 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/emulate/main.cpp)
   add_executable(saccade-emulate ${_emulate_sources})
   target_link_libraries(saccade-emulate PRIVATE saccade_sim ${_device_libraries} CLI11::CLI11
     opencv_core opencv_imgproc opencv_imgcodecs nlohmann_json::nlohmann_json)
+  # The host's option checks (saccade/host/cli_checks.hpp, header only), shared with `saccade`.
+  target_include_directories(saccade-emulate PRIVATE ${PROJECT_SOURCE_DIR}/core/include)
   install(TARGETS saccade-emulate RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
 

@@ -47,6 +47,14 @@ check(code == 0, f"check good.yaml exits 0 (got {code}): {err}")
 check("OK" in out and "6 nodes, 8 edges" in out, f"one-line OK summary: {out!r}")
 check("error" not in err, f"no error for good.yaml: {err!r}")
 
+# A folder or a missing file instead of a config: said so, not read as an empty config.
+code, out, err = run("check", str(config_dir))
+check(code == 1 and f"{config_dir}: error: is a directory; give the config file" in err,
+      f"check on a folder: exit {code}: {err!r}")
+code, out, err = run("check", str(config_dir / "absent.yaml"))
+check(code == 1 and "absent.yaml: error: no such config file" in err,
+      f"check on a missing file: exit {code}: {err!r}")
+
 # --set overrides are validated like the file's params.
 code, out, err = run("check", str(config_dir / "good.yaml"), "--set", "blend.alpha=0.3",
                      "--set", "blend.alph=3", "--set", "cam.fps=10")

@@ -191,6 +191,17 @@ recs = lines(os.path.join(tmp, "error.jsonl"))
 check([rec["v"] for rec in recs] == [[0], [1], [2]], f"frames before the error kept: {recs}")
 
 # --- --frames -----------------------------------------------------------------------------------
+# Counts that are not whole numbers in range are refused, saying what is wanted (not the range
+# of a double), before anything runs.
+for value, says in (("0", "'0' is out of range: give a whole number ≥ 1"),
+                    ("1.5", "'1.5' is not a whole number ≥ 1"),
+                    ("99999999999999999999", "is out of range: give a whole number ≥ 1")):
+    r = run(["run", os.path.join(tmp, "error.yaml"), "--frames", value])
+    check(r.returncode != 0 and f"--frames: " in r.stderr and says in r.stderr,
+          f"--frames {value}: exit {r.returncode}: {r.stderr}")
+r = run(["bench", os.path.join(tmp, "error.yaml"), "--threads", "2000"])
+check(r.returncode != 0 and "--threads: '2000' is out of range: give a whole number from 1 to 1024"
+      in r.stderr, f"bench --threads 2000: exit {r.returncode}: {r.stderr}")
 r = run(["run", os.path.join(tmp, "error.yaml"), "--frames", "2", "--set", "boom.fail_at=5"])
 check(r.returncode == 0, f"--frames 2: exit {r.returncode}: {r.stderr}")
 check(len(lines(os.path.join(tmp, "error.jsonl"))) == 2, "--frames 2 gives two records")

@@ -9,6 +9,8 @@
 #include "emulators.hpp"
 #include "serve.hpp"
 
+#include <saccade/host/cli_checks.hpp>
+
 #include "../device/ptu_protocol.hpp"
 #include "../device/visca.hpp"
 
@@ -525,9 +527,9 @@ void add_ptu_command(CLI::App& app) {
   command->add_option("--tilt-min", o->tilt_min, "Tilt limit, deg")->default_val(-47);
   command->add_option("--tilt-max", o->tilt_max, "Tilt limit, deg")->default_val(31);
   command->add_option("--speed", o->speed, "Power-on target speed of both axes, deg/s")
-      ->default_val(60)->check(CLI::PositiveNumber);
+      ->default_val(60)->check(cli_checks::number_above(0));
   command->add_option("--max-speed", o->max_speed, "Upper speed limit of both axes, deg/s")
-      ->default_val(300)->check(CLI::PositiveNumber);
+      ->default_val(300)->check(cli_checks::number_above(0));
   command->callback([o, command] {
     const device::visca::Model& model = device::visca::evi_d70();
     if (o->protocol == "visca") {

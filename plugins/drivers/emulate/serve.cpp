@@ -2,6 +2,8 @@
 // one thing a signal handler may safely do) or by the end of stdin; and the generic flags.
 #include "serve.hpp"
 
+#include <saccade/host/cli_checks.hpp>
+
 #include <fcntl.h>
 #include <poll.h>
 #include <sys/stat.h>
@@ -89,15 +91,15 @@ void add_serve_options(CLI::App& command, ServeOptions& options) {
                      "Probability per reply of delaying it by --late-ms")
       ->check(probability);
   command.add_option("--late-ms", options.faults.late_ms, "Delay of a late reply, ms")
-      ->check(CLI::NonNegativeNumber)
+      ->check(cli_checks::whole_number(0, INT32_MAX))
       ->capture_default_str();
   command.add_option("--disconnect-after", options.faults.disconnect_after,
                      "Drop each connection after N replies, then be away for --down-ms (0: never)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(cli_checks::whole_number(0, INT32_MAX));
   command.add_option("--down-ms", options.faults.down_ms,
                      "How long the device is away after a drop: connections refused (tcp), "
                      "input ignored (pty), ms")
-      ->check(CLI::NonNegativeNumber)
+      ->check(cli_checks::whole_number(0, INT32_MAX))
       ->capture_default_str();
   command.add_option("--seed", options.faults.seed, "Seed of the fault dice")
       ->capture_default_str();

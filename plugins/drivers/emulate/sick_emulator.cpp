@@ -17,6 +17,8 @@
 #include "emulators.hpp"
 #include "serve.hpp"
 
+#include <saccade/host/cli_checks.hpp>
+
 #include "../device/ptu_protocol.hpp"
 #include "../device/sick_cola.hpp"
 #include "../device/sick_lms2xx.hpp"
@@ -657,7 +659,7 @@ void add_sick_command(CLI::App& app) {
   command->add_option("--scene-time", o->scene_time,
                       "Render every slice at this scene time, s (a still scene); default: the "
                       "time since the emulator started, looping over the scene")
-      ->check(CLI::NonNegativeNumber);
+      ->check(cli_checks::number_above(0, true));
   command->add_option("--points", o->points, "Readings per slice over 180° at power-on (the host's "
                                              "variant command changes it)")
       ->check(CLI::IsMember({181, 361, 721}))
