@@ -17,6 +17,7 @@
 
 #include <chrono>
 #include <cstring>
+#include <mutex>
 #include <string.h>
 
 namespace saccade::conformance {
@@ -44,6 +45,9 @@ char* g_crumb = nullptr;  // shared with the parent; set in the child only
 
 void breadcrumb(const std::string& what) {
   if (!g_crumb) return;
+  // The threading check's workers leave crumbs at once: the last whole one wins.
+  static std::mutex crumb_mutex;
+  std::lock_guard lock(crumb_mutex);
   const size_t n = std::min(what.size(), kCrumbSize - 1);
   std::memcpy(g_crumb, what.data(), n);
   g_crumb[n] = '\0';
@@ -382,6 +386,15 @@ ChildOutput run_in_child(const std::function<nlohmann::json()>& body, double tim
   } catch (const std::exception& e) {
     co.verdict = fail(std::string("the check process reported garbage: ") + e.what());
   }
+  // The child ends with _exit(0) once it has reported; another status is a sanitizer that saw
+  // something and let the check go on (ThreadSanitizer by default), which a pass must not hide.
+  const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  if (code != 0 && (co.verdict.outcome == Outcome::passed ||
+                    co.verdict.outcome == Outcome::warning ||
+                    co.verdict.outcome == Outcome::skipped))
+    co.verdict = fail("the check reported '" + std::string(outcome_name(co.verdict.outcome)) +
+                      "' but its process then exited with status " + std::to_string(code) +
+                      " (a sanitizer's report?)" + err_note);
   return co;
 }
 
