@@ -54,6 +54,17 @@ endforeach()
 
 saccade_unity_build(saccade_conformance_tests)
 
+# In a ThreadSanitizer build (the tsan preset) a race between instances fails the threading
+# check, also when TSan only reports and lets the check finish (halt_on_error=0).
+if(SACCADE_SANITIZE_THREAD AND TARGET broken_racy_counter)
+  add_test(NAME validate.tsan_sees_a_race
+           COMMAND saccade validate $<TARGET_FILE:broken_racy_counter> --check threading)
+  set_tests_properties(validate.tsan_sees_a_race PROPERTIES
+      ENVIRONMENT "TSAN_OPTIONS=halt_on_error=0:suppressions=${CMAKE_SOURCE_DIR}/tests/support/tsan.supp"
+      PASS_REGULAR_EXPRESSION "failed +threading.concurrent_instances.*reported 'passed' but its process then exited with status 66"
+      FAIL_REGULAR_EXPRESSION "passed +threading")
+endif()
+
 # Nodes whose vector inputs have a layout the validator cannot make up (a camera geometry, a
 # plan-view grid), checked with files for those ports (--input): without them their dataflow
 # checks are skipped ("process refused every synthesized input").

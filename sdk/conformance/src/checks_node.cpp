@@ -4,6 +4,7 @@
 
 #include <atomic>
 #include <cstring>
+#include <latch>
 #include <thread>
 
 namespace saccade::conformance::detail {
@@ -573,8 +574,12 @@ Verdict threading_concurrent_instances(Context& ctx) {
   for (int i = 0; i < threads * per_thread; ++i) nodes.push_back(started(ctx, f));
   std::vector<std::string> problems(static_cast<size_t>(threads));
   std::vector<std::thread> pool;
+  // All threads begin together: started one by one, a few frames' work would be done before the
+  // next thread runs, and nothing would overlap (nor would ThreadSanitizer see a race).
+  std::latch start(threads);
   for (int t = 0; t < threads; ++t)
     pool.emplace_back([&, t] {
+      start.arrive_and_wait();
       try {
         std::vector<Trace> got(per_thread);
         for (int frame = 0; frame < frames; ++frame)
