@@ -13,6 +13,11 @@ if(TARGET saccade AND TARGET saccade_drivers AND TARGET saccade_io)
   set_tests_properties(ratajczak2016_run PROPERTIES TIMEOUT 600 LABELS systems)
 endif()
 
+# The evaluation's averaging (macro, micro, per-hit; F of the means) on hand-computed frames,
+# and the reading of the paper's F column it rests on.
+add_test(NAME systems.ratajczak2016_scores
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/ratajczak2016_scores_test.py)
+
 # System 1's evaluation (docs/systems.md): the paper's Table II on the simulated evaluation set
 # (configs/scenes/eval/ratajczak2016/) with stages switched off by --set, one seed per scene
 # here (--quick; the full evaluation, two seeds, is the command in docs/systems.md); fails when
