@@ -63,8 +63,11 @@ const Model& evi_d31();
 std::optional<Model> model_named(std::string_view name);
 
 // The speed level for `deg_per_s` on an axis whose highest level `levels` moves at `max_speed`:
-// the smallest level not slower than asked, taking speed as proportional to the level (the
-// manuals give a table per model; proportional is within a level of it), clamped to 1..levels.
+// the smallest level not slower than asked, taking speed as proportional to the level, clamped
+// to 1..levels. Exact for the D30/D31, whose table is linear (3.3°/s per pan level, 2.5°/s per
+// tilt level, as Sony's D30/D31-mode tables list it); an assumption for the D70, whose own
+// table we have not seen (the D100's is geometric, 2 to 300°/s), so a D70 may move slower than
+// asked at low levels.
 int speed_level(double deg_per_s, int levels, double max_speed);
 
 // --- packets (controller → camera) -------------------------------------------------------------
