@@ -1,7 +1,8 @@
 // Checks for the command-line options of `saccade` and `saccade-emulate` (CLI11 validators)
 // whose messages say what the value must be. CLI11's own PositiveNumber and NonNegativeNumber
 // range over doubles: they quote the largest double as the bound, let "1.5" through to a
-// conversion error for an integer option, and let a value beyond the integer type wrap.
+// conversion error for an integer option, and let a value beyond the integer type through
+// (`run --frames 99999999999999999999` ran without end).
 #pragma once
 
 #include <CLI/CLI.hpp>
