@@ -67,6 +67,9 @@ struct Rect {
 };
 
 // Area of D, T and D ∩ T for two sets of rectangles, exactly. Buffers are kept between calls.
+// The F-measure of a precision and a recall: their harmonic mean, 0 when both are 0.
+double f_measure(double p, double r) { return p + r > 0 ? 2 * p * r / (p + r) : 0.0; }
+
 class UnionAreas {
  public:
   struct Result {
@@ -210,7 +213,7 @@ class BoxOverlap : public Node {
     if (a.det > 0 && a.truth > 0) {
       precision = a.both / a.det;
       recall = a.both / a.truth;
-      f = precision + recall > 0 ? 2 * precision * recall / (precision + recall) : 0.0;
+      f = f_measure(precision, recall);
       ++frames_both_;
     } else if (a.det > 0) {
       ++frames_false_alarm_;
@@ -312,7 +315,7 @@ class BoxOverlap : public Node {
     micro["recall"] = ratio(sum_tp_, sum_truth_);
     if (sum_det_ > 0 && sum_truth_ > 0) {
       const double p = sum_tp_ / sum_det_, r = sum_tp_ / sum_truth_;
-      micro["f"] = p + r > 0 ? 2 * p * r / (p + r) : 0.0;
+      micro["f"] = f_measure(p, r);
     } else {
       micro["f"] = nullptr;
     }
@@ -326,8 +329,8 @@ class BoxOverlap : public Node {
     // Ratajczak et al.'s Table II gives F as the F of its mean precision and recall (it exceeds
     // a mean of per-frame F-measures, which concavity bounds), so both are reported.
     if (frames_counted_ > 0) {
-      const double p = sum_precision_ / frames_counted_, r = sum_recall_ / frames_counted_;
-      macro["f_of_means"] = p + r > 0 ? 2 * p * r / (p + r) : 0.0;
+      macro["f_of_means"] =
+          f_measure(sum_precision_ / frames_counted_, sum_recall_ / frames_counted_);
     } else {
       macro["f_of_means"] = nullptr;
     }
